@@ -8,8 +8,9 @@
 # is finished when OUT/.done/<step> exists) and training resumes from its checkpoint.
 #
 # Usage: scripts/reproduce_table2.sh [--out DIR] [--seeds K] [--quick] [--preset results|code|paper]
-#   --preset  results (default): configs/ddpg_small_env*.yaml and configs/sac_code_env*.yaml, the
-#             configs behind results/; code: *_code_env*; paper: the paper's 3x512 networks
+#   --preset  results (default): the configs behind results/: configs/ddpg_small_env{1,2}.yaml,
+#             configs/sac_r025_env1.yaml and configs/sac_code_env2.yaml;
+#             code: *_code_env*; paper: the paper's 3x512 networks
 #   --quick   minutes-long smoke version (tiny networks, few episodes, 10 trials); CTest runs it
 #   --seeds K repeats the DRL rows over K training seeds (0..K-1)
 set -euo pipefail
@@ -30,10 +31,11 @@ while [ $# -gt 0 ]; do
     *) echo "reproduce_table2: unknown argument $1" >&2; exit 2 ;;
   esac
 done
+# Config file stems per method and env: CFG_<method>_<env>.
 case "$PRESET" in
-  results) DDPG_CFG=ddpg_small; SAC_CFG=sac_code ;;
-  code) DDPG_CFG=ddpg_code; SAC_CFG=sac_code ;;
-  paper) DDPG_CFG=ddpg; SAC_CFG=sac ;;
+  results) CFG_ddpg_1=ddpg_small_env1; CFG_ddpg_2=ddpg_small_env2; CFG_sac_1=sac_r025_env1; CFG_sac_2=sac_code_env2 ;;
+  code) CFG_ddpg_1=ddpg_code_env1; CFG_ddpg_2=ddpg_code_env2; CFG_sac_1=sac_code_env1; CFG_sac_2=sac_code_env2 ;;
+  paper) CFG_ddpg_1=ddpg_env1; CFG_ddpg_2=ddpg_env2; CFG_sac_1=sac_env1; CFG_sac_2=sac_env2 ;;
   *) echo "--preset must be results, code or paper" >&2; exit 2 ;;
 esac
 [ -x "$BIN" ] || { echo "reproduce_table2: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
@@ -45,11 +47,12 @@ TRIALS=100
 for env in 1 2; do
   for m in ddpg sac; do
     dst="$OUT/configs/${m}_env${env}.yaml"
-    if [ "$m" = ddpg ]; then src=$DDPG_CFG; else src=$SAC_CFG; fi
+    src_var="CFG_${m}_${env}"; src="${!src_var}"
+    new="$OUT/configs/.${m}_env${env}.yaml.new"
     if [ "$QUICK" = 1 ]; then
       eps=4; [ "$env" = 2 ] && eps=5
-      cat > "$dst" <<YAML
-# quick smoke variant of configs/${src}_env${env}.yaml
+      cat > "$new" <<YAML
+# quick smoke variant of configs/${src}.yaml
 scenario: env${env}
 method: ${m}
 agent: {actor_hidden: [32, 32], critic_hidden: [32, 32], batch_size: 32, buffer_size: 5000, warmup: 64}
@@ -57,8 +60,17 @@ task: {max_steps: 60, train_arrival_radius: 0.5, progress_reward: 10.0}
 train: {episodes: ${eps}, checkpoint_every: 2}
 YAML
     else
-      cp "$ROOT/configs/${src}_env${env}.yaml" "$dst"
+      cp "$ROOT/configs/${src}.yaml" "$new"
     fi
+    # A run directory belongs to one set of configs: a changed config would mix results of two
+    # experiments (or fail the checkpoint's config check on resume), so refuse it.
+    if [ -e "$dst" ] && ! cmp -s "$new" "$dst"; then
+      rm -f "$new"
+      echo "reproduce_table2: $dst differs from the config this run would use now" \
+        "(configs/${src}.yaml, --preset $PRESET, --quick $QUICK); use a new --out, or delete $OUT to start over" >&2
+      exit 2
+    fi
+    mv "$new" "$dst"
   done
 done
 [ "$QUICK" = 1 ] && TRIALS=10

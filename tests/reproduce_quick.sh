@@ -17,4 +17,11 @@ grep -q '^1,Water-Air,LEE,.*,100.00,,1,10,' "$OUT/table2.csv" || { echo "env 1 w
 "$(dirname "$0")/../scripts/reproduce_table2.sh" --quick --out "$OUT" > "$OUT/rerun.txt"
 skipped=$(grep -c "skipped (done)" "$OUT/rerun.txt")
 [ "$skipped" = 16 ] || { echo "rerun skipped $skipped steps, expected 16"; cat "$OUT/rerun.txt"; exit 1; }
+# A run directory belongs to one set of configs: the full preset into the quick directory is
+# refused with exit 2 before anything runs, and the quick configs stay as they were.
+before=$(cat "$OUT"/configs/*.yaml | md5sum)
+set +e; "$(dirname "$0")/../scripts/reproduce_table2.sh" --out "$OUT" > "$OUT/mixed.txt" 2>&1; rc=$?; set -e
+[ "$rc" = 2 ] && grep -q "differs from the config this run would use" "$OUT/mixed.txt" \
+  || { echo "mixing presets in one run directory: rc=$rc"; cat "$OUT/mixed.txt"; exit 1; }
+[ "$(cat "$OUT"/configs/*.yaml | md5sum)" = "$before" ] || { echo "configs changed by a refused run"; exit 1; }
 echo "reproduce --quick ok"
