@@ -25,16 +25,13 @@ find_package(spdlog REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(Threads REQUIRED)
 
-# Git commit for `huauv --version` and output provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE HUAUV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE HUAUV_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT HUAUV_GIT_COMMIT)
-  set(HUAUV_GIT_COMMIT "unknown")
-elseif(HUAUV_GIT_DIRTY)
-  set(HUAUV_GIT_COMMIT "${HUAUV_GIT_COMMIT}-dirty")
-endif()
+# Git commit for `huauv --version` and output provenance, refreshed at every build.
+set(HUAUV_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(huauv_git_commit ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${HUAUV_GENERATED_DIR}/git_commit.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${HUAUV_GENERATED_DIR}/git_commit.hpp
+  COMMENT "git commit for huauv --version")
 
 add_subdirectory(lib)
 add_subdirectory(apps)

@@ -22,5 +22,6 @@ huauv_module(env DEPS huauv_control)
 huauv_module(rl DEPS huauv_config Eigen3::Eigen)
 huauv_module(io DEPS huauv_config hdf5::hdf5_cpp hdf5::hdf5)
 huauv_module(experiment DEPS huauv_env huauv_rl huauv_io spdlog::spdlog Threads::Threads)
-target_compile_definitions(huauv_experiment PUBLIC HUAUV_GIT_COMMIT="${HUAUV_GIT_COMMIT}"
-                           HUAUV_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(huauv_experiment PRIVATE HUAUV_VERSION="${PROJECT_VERSION}")
+target_include_directories(huauv_experiment PRIVATE ${HUAUV_GENERATED_DIR})  # git_commit.hpp
+add_dependencies(huauv_experiment huauv_git_commit)

@@ -15,15 +15,19 @@ struct CmdResult {
   std::string out;  // stdout and stderr together
 };
 
-// Runs `huauv ARGS`, capturing its output and exit code.
-inline CmdResult run_huauv(const std::string& args) {
-  const std::string cmd = std::string(HUAUV_BINARY) + " " + args + " 2>&1";
+// Runs a shell command, capturing its output and exit code.
+inline CmdResult run_shell(const std::string& cmd) {
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
   while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
   const int st = pclose(p);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+// Runs `huauv ARGS`, capturing its output and exit code.
+inline CmdResult run_huauv(const std::string& args) {
+  return run_shell(std::string(HUAUV_BINARY) + " " + args + " 2>&1");
 }
 
 // A path in a per-process temporary directory.

@@ -179,3 +179,14 @@ TEST(CliConfig, ShowPrintsEveryResolvedKey) {
   EXPECT_EQ(v.rc, 0);
   EXPECT_NE(v.out.find("commit"), std::string::npos);
 }
+
+// The commit in --version (and so in every output's provenance) is the one that was built:
+// it is refreshed at build time, not frozen when cmake configured the tree.
+TEST(CliConfig, VersionNamesTheBuiltCommit) {
+  const CmdResult head =
+      huauv::test::run_shell("git -C " + std::string(HUAUV_SOURCE_DIR) + " rev-parse --short=12 HEAD 2>/dev/null");
+  if (head.rc != 0 || head.out.size() < 12) GTEST_SKIP() << "source tree is not a git checkout";
+  const CmdResult v = run("--version");
+  ASSERT_EQ(v.rc, 0);
+  EXPECT_NE(v.out.find("(commit " + head.out.substr(0, 12)), std::string::npos) << v.out << " vs HEAD " << head.out;
+}
