@@ -8,6 +8,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <thread>
 
 #include "cli_test_util.hpp"
@@ -20,6 +22,10 @@ const std::string kBin = HUAUV_BINARY;
 using huauv::test::CmdResult;
 CmdResult run(const std::string& args) { return huauv::test::run_huauv(args); }
 fs::path tmp(const std::string& name) { return huauv::test::tmp_path("huauv_clitrain_", name); }
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 }  // namespace
 
 TEST(CliTrain, SigtermCheckpointsAndResumeFinishes) {
@@ -60,6 +66,27 @@ TEST(CliTrain, SigtermCheckpointsAndResumeFinishes) {
   EXPECT_EQ(f.rows("/episodes/return"), done + 2);
   const auto ep = f.read_i64("/episodes/episode");
   for (std::size_t i = 0; i < ep.size(); ++i) EXPECT_EQ(ep[i], static_cast<std::int64_t>(i));
+  // The resume is recorded in the config copy, under the line of the binary that started it.
+  const std::string cfg_copy = slurp(out / "config.yaml");
+  EXPECT_EQ(cfg_copy.rfind("# huauv ", 0), 0u) << cfg_copy;
+  EXPECT_NE(cfg_copy.find("# resumed at episode " + std::to_string(done) + " by huauv "), std::string::npos) << cfg_copy;
+}
+
+// Resuming a finished run (a rerun of a batch script) changes no byte of it.
+TEST(CliTrain, ResumeOfAFinishedRunWritesNothing) {
+  const fs::path out = tmp("finished");
+  fs::remove_all(out);
+  const std::string args = "train quick --episodes 2 --out " + out.string();
+  ASSERT_EQ(run(args).rc, 0);
+  std::map<std::string, std::string> before;
+  for (const auto& e : fs::directory_iterator(out)) before[e.path().filename()] = slurp(e.path());
+  ASSERT_TRUE(before.count("checkpoint.bin") && before.count("train.h5") && before.count("config.yaml"));
+  const CmdResult r = run(args + " --resume");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("finished at episode 2/2"), std::string::npos) << r.out;
+  std::map<std::string, std::string> after;
+  for (const auto& e : fs::directory_iterator(out)) after[e.path().filename()] = slurp(e.path());
+  EXPECT_TRUE(before == after) << "a finished run was modified by --resume";
 }
 
 TEST(CliTrain, EvalWithCheckpointAndShapeErrors) {

@@ -75,6 +75,16 @@ void write_text_atomic(const fs::path& p, const std::string& text) {
   fs::rename(tmp, p);
 }
 
+// True when DIR/train.h5 opens and is marked complete with exactly `episodes` rows.
+bool finished_log_intact(const fs::path& h5_file, int episodes) {
+  try {
+    const io::H5Reader f(h5_file.string());
+    return f.get_attr_int("/", "complete") == 1 && f.rows("/episodes/episode") == episodes;
+  } catch (const std::exception&) {
+    return false;  // damaged or missing: the normal resume path repairs it from the snapshot
+  }
+}
+
 }  // namespace
 
 std::string checkpoint_path(const std::string& out_dir) { return (fs::path(out_dir) / "checkpoint.bin").string(); }
@@ -103,6 +113,14 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
       throw std::runtime_error("--resume: " + ckpt_file +
                                " was written with a different config or seed; refusing to mix runs "
                                "(only train.episodes / --episodes may change)");
+    // A finished run with an intact log is left exactly as it is (files, and the record of
+    // the binary that trained it), so rerunning a batch script is a no-op.
+    if (loop.episode >= opt.episodes && finished_log_intact(h5_file, loop.episode)) {
+      TrainResult done;
+      done.episodes_done = loop.episode;
+      done.checkpoint = ckpt_file;
+      return done;
+    }
     // A kill during a flush can damage train.h5; the snapshot taken with the checkpoint is
     // then the consistent copy to continue from.
     auto open_log = [&]() -> io::Table& {
@@ -145,7 +163,18 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     file.emplace(io::H5Output::open_append(h5_file.string()));
     file->table("/episodes", episode_columns());
   }
-  write_text_atomic(dir / "config.yaml", "# huauv " + version_string() + "\n" + opt.config_yaml);
+  // The resolved config with the binary that started the run; a resume adds a line naming its
+  // own binary, so a run continued by a newer build says so.
+  const fs::path cfg_copy = dir / "config.yaml";
+  if (opt.resume && fs::exists(cfg_copy)) {
+    std::ifstream in(cfg_copy, std::ios::binary);
+    std::ostringstream old;
+    old << in.rdbuf();
+    write_text_atomic(cfg_copy, old.str() + "# resumed at episode " + std::to_string(loop.episode) + " by huauv " +
+                                    version_string() + "\n");
+  } else {
+    write_text_atomic(cfg_copy, "# huauv " + version_string() + "\n" + opt.config_yaml);
+  }
   file->set_attr("/", "episodes_requested", opt.episodes);
   io::Table& ep_table = file->table("/episodes", episode_columns());
   io::Table* step_table = cfg.train.log_steps ? &file->table("/steps", step_columns()) : nullptr;
