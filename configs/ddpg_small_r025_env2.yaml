@@ -4,6 +4,9 @@
 # pushed 3x, OU sigma 0.3 x0.995/episode down to 0.1, progress term 10 per metre, training
 # only) with train_arrival_radius 0.25 m instead of the code's 0.5 m. At 0.5 m, 34 of 100
 # env-2 air->water test trials timed out hovering 0.27-0.57 m from the target.
+# Measured (seed 0, 2500 episodes, Table II test): 0 % air->water (80 time-outs, 20
+# collisions) and 0 % water->air (riser), against 8 % and 98 % at 0.5 m, so the results
+# preset keeps ddpg_small_env2.yaml. Kept as the arrival-radius ablation.
 scenario: env2
 method: ddpg
 agent:

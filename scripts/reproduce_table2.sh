@@ -9,7 +9,7 @@
 #
 # Usage: scripts/reproduce_table2.sh [--out DIR] [--seeds K] [--quick] [--preset results|code|paper]
 #   --preset  results (default): the configs behind results/: configs/ddpg_small_env{1,2}.yaml,
-#             configs/sac_r025_env1.yaml and configs/sac_code_env2.yaml;
+#             configs/sac_r025_env{1,2}.yaml;
 #             code: *_code_env*; paper: the paper's 3x512 networks
 #   --quick   minutes-long smoke version (tiny networks, few episodes, 10 trials); CTest runs it
 #   --seeds K repeats the DRL rows over K training seeds (0..K-1)
@@ -33,7 +33,7 @@ while [ $# -gt 0 ]; do
 done
 # Config file stems per method and env: CFG_<method>_<env>.
 case "$PRESET" in
-  results) CFG_ddpg_1=ddpg_small_env1; CFG_ddpg_2=ddpg_small_env2; CFG_sac_1=sac_r025_env1; CFG_sac_2=sac_code_env2 ;;
+  results) CFG_ddpg_1=ddpg_small_env1; CFG_ddpg_2=ddpg_small_env2; CFG_sac_1=sac_r025_env1; CFG_sac_2=sac_r025_env2 ;;
   code) CFG_ddpg_1=ddpg_code_env1; CFG_ddpg_2=ddpg_code_env2; CFG_sac_1=sac_code_env1; CFG_sac_2=sac_code_env2 ;;
   paper) CFG_ddpg_1=ddpg_env1; CFG_ddpg_2=ddpg_env2; CFG_sac_1=sac_env1; CFG_sac_2=sac_env2 ;;
   *) echo "--preset must be results, code or paper" >&2; exit 2 ;;
