@@ -200,3 +200,45 @@ TEST(NavEnv, ResetLeavesNoStateFromThePreviousEpisode) {
   EXPECT_EQ(used.vehicle().position, fresh.vehicle().position);
   EXPECT_EQ(used.vehicle().rotor_speed, fresh.vehicle().rotor_speed);
 }
+
+// task.action_latency is a pure time shift of the command sequence: with two control steps per
+// env step and a latency of one, env step i drives [a_{i-1}, a_i], which must give, bit for
+// bit, the motion of an env with one control step per env step fed [a_0, a_1, a_1, a_2, ...].
+TEST(NavEnv, ActionLatencyShiftsTheCommandSequence) {
+  ExperimentConfig delayed = parse_config(
+      "scenario: env1\nmethod: lee\ntask: {step_duration: 0.02, action_latency: 0.01}\n", "t.yaml");
+  ExperimentConfig plain = parse_config("scenario: env1\nmethod: lee\ntask: {step_duration: 0.01}\n", "t.yaml");
+  NavEnv a(delayed), b(plain);
+  a.reset({0, 0, 2.5}, 0.0, {3, 3, 2.5}, 7);
+  b.reset({0, 0, 2.5}, 0.0, {3, 3, 2.5}, 7);
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();  // the observed previous action after reset
+  for (int i = 1; i <= 40; ++i) {
+    const Eigen::Vector3d act(std::sin(i * 0.4), std::cos(i * 0.3), 0.8 * std::sin(i * 0.7));
+    ASSERT_FALSE(a.step(act).collision) << i;
+    b.step(previous);
+    b.step(act);
+    previous = act;
+  }
+  EXPECT_EQ(a.vehicle().position, b.vehicle().position);
+  EXPECT_EQ(a.vehicle().orientation.coeffs(), b.vehicle().orientation.coeffs());
+  EXPECT_EQ(a.vehicle().linear_velocity, b.vehicle().linear_velocity);
+  // And the latency matters: without it the same actions end elsewhere.
+  ExperimentConfig no_delay = delayed;
+  no_delay.task.action_latency = 0.0;
+  NavEnv c(no_delay);
+  c.reset({0, 0, 2.5}, 0.0, {3, 3, 2.5}, 7);
+  for (int i = 1; i <= 40; ++i) c.step(Eigen::Vector3d(std::sin(i * 0.4), std::cos(i * 0.3), 0.8 * std::sin(i * 0.7)));
+  EXPECT_GT((c.vehicle().position - a.vehicle().position).norm(), 1e-4);
+}
+
+TEST(NavEnv, ActionLatencyMustBeWholeControlStepsBelowTheStep) {
+  for (const char* bad : {"task: {action_latency: 0.015}\n", "task: {action_latency: 0.2}\n", "task: {action_latency: -0.01}\n"}) {
+    try {
+      parse_config(std::string("scenario: env1\nmethod: lee\n") + bad, "lat.yaml");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("lat.yaml:3:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("action_latency"), std::string::npos) << e.what();
+    }
+  }
+}

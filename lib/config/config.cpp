@@ -437,6 +437,7 @@ void fields(V& v, TaskParams& p) {
   v("teleport_on_arrival", p.teleport_on_arrival);
   v("train_arrival_radius", p.train_arrival_radius, positive);
   v("progress_reward", p.progress_reward, nonneg);
+  v("action_latency", p.action_latency, nonneg);
   v("goal_x", p.goal_x);
   v("goal_y", p.goal_y);
   v("goal_z_air", p.goal_z_air);
@@ -651,6 +652,11 @@ void validate_impl(const ExperimentConfig& c, const std::string& source,
   const double ratio_ce = c.task.step_duration / c.sim.control_dt;
   if (std::fabs(ratio_ce - std::round(ratio_ce)) > 1e-9 || std::round(ratio_ce) < 1)
     fail("task.step_duration", "must be a whole number of sim.control_dt (" + fmt_num(c.sim.control_dt) + ")");
+  const double ratio_lc = c.task.action_latency / c.sim.control_dt;
+  if (std::fabs(ratio_lc - std::round(ratio_lc)) > 1e-9)
+    fail("task.action_latency", "must be a whole number of sim.control_dt (" + fmt_num(c.sim.control_dt) + ")");
+  if (c.task.action_latency >= c.task.step_duration)
+    fail("task.action_latency", "must be below task.step_duration (" + fmt_num(c.task.step_duration) + ")");
   if (c.vehicle.rotors.size() != 4) fail("vehicle.rotors", "the Lee allocation needs exactly 4 rotors");
   if (c.sensor.fov_max_deg <= c.sensor.fov_min_deg) fail("sensor.fov_max_deg", "must exceed sensor.fov_min_deg");
   if (c.sensor.range_max <= c.sensor.range_min) fail("sensor.range_max", "must exceed sensor.range_min");

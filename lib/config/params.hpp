@@ -152,6 +152,11 @@ struct TaskParams {
   bool teleport_on_arrival = false;   // code's behaviour (option)
   double train_arrival_radius = 0.25; // arrival radius of training episodes (the code used 0.5)
   double progress_reward = 0.0;       // optional shaping in training: k * (d_prev - d) per step (0 = paper)
+  // Delay from observation to actuation (s, a whole number of sim.control_dt, below
+  // step_duration): for this long into each step the previous action still drives the
+  // velocity reference. 0 = huauv's default; the original Gazebo/ROS stack computed actions
+  // while the physics ran on in real time (SPEC §8).
+  double action_latency = 0.0;
   // goal sampler (training)
   Vec2d goal_x = {0.0, 3.9};
   Vec2d goal_y = {-4.0, 3.9};

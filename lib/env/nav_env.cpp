@@ -35,6 +35,9 @@ NavEnv::NavEnv(const ExperimentConfig& cfg)
   physics_steps_per_control_step_ = static_cast<int>(std::lround(cfg.sim.control_dt / cfg.sim.physics_dt));
   if (control_steps_per_env_step_ < 1 || physics_steps_per_control_step_ < 1)
     throw std::invalid_argument("NavEnv: step_duration >= control_dt >= physics_dt required");
+  latency_control_steps_ = static_cast<int>(std::lround(cfg.task.action_latency / cfg.sim.control_dt));
+  if (latency_control_steps_ < 0 || latency_control_steps_ >= control_steps_per_env_step_)
+    throw std::invalid_argument("NavEnv: 0 <= action_latency < step_duration required");
 }
 
 void NavEnv::reset(const Vector3& start, double start_yaw, const Vector3& target, std::uint64_t seed) {
@@ -154,7 +157,14 @@ StepResult NavEnv::advance(RefFn&& reference, const Eigen::Vector3d& action) {
 StepResult NavEnv::step(const Eigen::Vector3d& action_in) {
   const Eigen::Vector3d action = action_in.cwiseMax(-1.0).cwiseMin(1.0);
   const TaskParams& t = cfg_.task;
-  return advance([&](const VehicleState& st) { return velocity_command_reference(action, st, t); }, action);
+  // The previous action acts for the first latency_control_steps_ control steps (latency).
+  const Eigen::Vector3d previous = ep_.prev_action;
+  int control_step = 0;
+  return advance(
+      [&](const VehicleState& st) {
+        return velocity_command_reference(control_step++ < latency_control_steps_ ? previous : action, st, t);
+      },
+      action);
 }
 
 StepResult NavEnv::step_lee_baseline() {

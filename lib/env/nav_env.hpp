@@ -84,6 +84,7 @@ class NavEnv {
   Rng goal_rng_;
   int control_steps_per_env_step_;
   int physics_steps_per_control_step_;
+  int latency_control_steps_;  // task.action_latency in control steps
 };
 
 }  // namespace huauv
