@@ -4,15 +4,15 @@
 
 namespace huauv::test {
 
-struct Cfg {
-  Scenario scenario = scenario_env1();
-  SimParams sim;
-  VehicleParams vehicle;
-  MediumParams medium;
-  WindParams wind;
-  CurrentParams current;
-  SensorParams sensor;
+// The simulator's part of an experiment config, in env 1.
+struct Cfg : ExperimentConfig {
+  Cfg() { scenario = scenario_env1(); }
   Simulator make() const { return Simulator(scenario, sim, vehicle, medium, wind, current, sensor); }
+};
+
+// The same with the wind off, for tests against wind-free analytic solutions.
+struct CalmCfg : Cfg {
+  CalmCfg() { wind.enabled = false; }
 };
 
 inline Vector4 all(double w) { return Vector4::Constant(w); }

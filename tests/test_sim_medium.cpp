@@ -4,25 +4,16 @@
 #include <cmath>
 
 #include "sim/simulator.hpp"
+#include "sim_test_util.hpp"
 
 namespace {
 
 using namespace huauv;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
-struct Cfg {
-  Scenario scenario = scenario_env1();
-  SimParams sim;
-  VehicleParams vehicle;
-  MediumParams medium;
-  WindParams wind;
-  CurrentParams current;
-  SensorParams sensor;
-  Cfg() { wind.enabled = false; }
-  Simulator make() const { return Simulator(scenario, sim, vehicle, medium, wind, current, sensor); }
-};
+using Cfg = test::CalmCfg;
 
-Vector4 all(double w) { return Vector4::Constant(w); }
+using test::all;
 
 // Body 6-vector [v; w] in body axes from the public state.
 Vector6 nu_of(const VehicleState& s) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sim/simulator.hpp"
+#include "sim_test_util.hpp"
 
 namespace {
 
@@ -12,17 +13,7 @@ using namespace huauv;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct Cfg {
-  Scenario scenario = scenario_env1();
-  SimParams sim;
-  VehicleParams vehicle;
-  MediumParams medium;
-  WindParams wind;
-  CurrentParams current;
-  SensorParams sensor;
-  Cfg() { wind.enabled = false; }
-  Simulator make() const { return Simulator(scenario, sim, vehicle, medium, wind, current, sensor); }
-};
+using Cfg = test::CalmCfg;
 
 double beam_angle(int i) { return (-135.0 + i * 270.0 / 19.0) * M_PI / 180.0; }
 
