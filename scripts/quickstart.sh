@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Quickstart: installs packages, builds, and runs the main job on the embedded configs:
-#   1. the Lee baseline (embedded `default`: env 1, air -> water), 100 Table II trials;
+#   1. the Lee baseline (embedded `default`: env 1, air -> water, 0.25 m/s trajectory), 100 Table II trials;
 #   2. a quick DDPG training (embedded `quick`, 30 episodes) and its 20-trial evaluation.
 # Outputs go to out/quickstart/.
 set -euo pipefail

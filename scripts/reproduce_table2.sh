@@ -106,6 +106,9 @@ for seed in $(seq 0 $((SEEDS - 1))); do
     done
   done
 done
+# The LEE rows take a second and read configs/lee_*.yaml directly: always rerun them, so a run
+# directory never keeps LEE rows from an older version of those configs.
+rm -f "$OUT"/.done/eval_env*_lee
 for env in 1 2; do
   for dir in air_water water_air; do
     if [ "$dir" = air_water ]; then v="A2W_$env"; else v="W2A_$env"; fi

@@ -10,13 +10,16 @@ rows=$(tail -n +2 "$OUT/table2.csv" | wc -l)
 for f in fig_rewards_env1 fig_rewards_env2 fig_cmd_env1_air_water fig_cmd_env2_water_air fig_traj_env1_air_water fig_traj_env2_water_air; do
   [ -s "$OUT/figures/$f.png" ] && [ -s "$OUT/figures/$f.pdf" ] || { echo "missing figure $f"; exit 1; }
 done
-# LEE rows are evaluated even in quick mode: env 2 is 0 % (riser), env 1 water -> air 100 %.
-grep -q '^2,Air-Water,LEE,.*,0.00,,1,10,' "$OUT/table2.csv" || { echo "env 2 LEE row not 0 %"; grep LEE "$OUT/table2.csv"; exit 1; }
-grep -q '^1,Water-Air,LEE,.*,100.00,,1,10,' "$OUT/table2.csv" || { echo "env 1 water-air LEE row not 100 %"; grep LEE "$OUT/table2.csv"; exit 1; }
-# Resumable: a second run skips every training and eval step.
+# The LEE rows are the full Table II configs even in quick mode: the paper's 100, 100, 0, 0 %.
+for row in 1,Air-Water,100.00 1,Water-Air,100.00 2,Air-Water,0.00 2,Water-Air,0.00; do
+  IFS=, read -r env dir pct <<< "$row"
+  grep -q "^$env,$dir,LEE,.*,$pct,,1,10," "$OUT/table2.csv" \
+    || { echo "env $env $dir LEE row not $pct %"; grep LEE "$OUT/table2.csv"; exit 1; }
+done
+# Resumable: a second run skips every training and DRL eval step (the LEE rows always rerun).
 "$(dirname "$0")/../scripts/reproduce_table2.sh" --quick --out "$OUT" > "$OUT/rerun.txt"
 skipped=$(grep -c "skipped (done)" "$OUT/rerun.txt")
-[ "$skipped" = 16 ] || { echo "rerun skipped $skipped steps, expected 16"; cat "$OUT/rerun.txt"; exit 1; }
+[ "$skipped" = 12 ] || { echo "rerun skipped $skipped steps, expected 12"; cat "$OUT/rerun.txt"; exit 1; }
 # A run directory belongs to one set of configs: the full preset into the quick directory is
 # refused with exit 2 before anything runs, and the quick configs stay as they were.
 before=$(cat "$OUT"/configs/*.yaml | md5sum)

@@ -83,6 +83,8 @@ TEST(Config, WrongTypesAreRejected) {
   EXPECT_NE(e.find("vehicle.inertia: expected a list of 3 numbers"), std::string::npos) << e;
   e = error_of("method: lee\ntask: {max_steps: 2.5}\n");
   EXPECT_NE(e.find("task.max_steps: expected an integer"), std::string::npos) << e;
+  e = error_of("method: lee\nlee: {reference_speed: -0.5}\n");
+  EXPECT_NE(e.find("reference_speed"), std::string::npos) << e;
   e = error_of("method: lee\nwind: {enabled: maybe}\n");
   EXPECT_NE(e.find("wind.enabled: expected true or false"), std::string::npos) << e;
   e = error_of("method: dqn\n");

@@ -280,6 +280,23 @@ TEST(PositionReference, TargetAtRestYawZero) {
   EXPECT_EQ(r.yaw_rate, 0.0);
 }
 
+TEST(TrajectoryReference, ConstantSpeedAlongTheSegmentThenAtTarget) {
+  const Vector3 a(1.0, 1.0, 2.0), b(4.0, 5.0, 2.0);  // length 5 along (0.6, 0.8, 0)
+  const LeeReference r = trajectory_reference(a, b, 0.5, 2.0);
+  EXPECT_NEAR((r.position - Vector3(1.6, 1.8, 2.0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((r.velocity - Vector3(0.3, 0.4, 0.0)).norm(), 0.0, 1e-15);
+  EXPECT_EQ(r.acceleration, Vector3::Zero());
+  EXPECT_EQ(r.yaw, 0.0);
+  EXPECT_EQ(r.yaw_rate, 0.0);
+  EXPECT_EQ(trajectory_reference(a, b, 0.5, 0.0).position, a);
+  // From arrival (t = 5 / 0.5 = 10 s) on, and for speed 0, it is the SPEC §4 step reference.
+  for (const LeeReference& q : {trajectory_reference(a, b, 0.5, 10.0), trajectory_reference(a, b, 0.5, 50.0),
+                                trajectory_reference(a, b, 0.0, 1.0), trajectory_reference(b, b, 0.5, 1.0)}) {
+    EXPECT_EQ(q.position, b);
+    EXPECT_EQ(q.velocity, Vector3::Zero());
+  }
+}
+
 TEST(LeeController, RotorSpeedsTiming) {
   const LeeController ctrl(LeeParams{}, VehicleParams{});
   VehicleState s = hover_state(Vector3(0.1, 0.0, 2.4), 0.2);

@@ -144,6 +144,37 @@ TEST(NavEnv, LeeBaselineArrivesAndFloorIsACollision) {
   EXPECT_GT(env.vehicle().position.z(), -1.4 + 0.045);  // box half-height: margin hit before contact
 }
 
+// Table II env 1 air -> water for the Lee baseline. The SPEC §4 step reference asks for a 3.5 m
+// descent at once: thrust saturates at zero and the z loop (k_p 6, k_v 4.7, with the in-air added
+// mass) overshoots the target at z = -1.0 past the floor bound -1.3. A 0.25 m/s trajectory
+// reference tracks the segment and arrives; the vehicle lags the reference, so it arrives after
+// the reference is within the arrival radius, (L - 0.25) / v, and not long after it stops, L / v.
+TEST(NavEnv, LeeStepReferenceOvershootsTheFloorTrajectoryReferenceArrives) {
+  ExperimentConfig cfg = cfg_env(1);
+  cfg.wind.enabled = false;
+  const Vector3 start(0, 0, 2.5), target(2, 3, -1);
+  const double length = (target - start).norm();
+  for (const double speed : {0.0, 0.25}) {
+    cfg.lee.reference_speed = speed;
+    NavEnv env(cfg);
+    env.reset(start, 0.0, target, 1);
+    StepResult r;
+    double min_z = start.z();
+    while (!(r = env.step_lee_baseline()).arrived && !r.done()) min_z = std::min(min_z, env.vehicle().position.z());
+    if (speed == 0.0) {
+      EXPECT_TRUE(r.collision);
+      EXPECT_LT(env.vehicle().position.z(), -1.0 - 0.25);  // past the arrival sphere, below the target
+      EXPECT_TRUE(r.cause == CollisionCause::floor || r.cause == CollisionCause::contact);
+    } else {
+      EXPECT_TRUE(r.arrived);
+      EXPECT_GT(min_z, -1.3);
+      const double t = env.episode().t_air + env.episode().t_under;
+      EXPECT_GT(t, (length - 0.25) / speed);
+      EXPECT_LT(t, length / speed + 2.0);
+    }
+  }
+}
+
 TEST(NavEnv, TimeoutAfterMaxSteps) {
   auto cfg = parse_config("scenario: env1\nmethod: lee\ntask: {max_steps: 7}\n", "t.yaml");
   NavEnv env(cfg);

@@ -17,9 +17,11 @@
 namespace huauv {
 
 const char* const kDefaultConfigYaml =
-    "# huauv embedded default: Lee baseline, env 1, air -> water (SPEC §5 Table II)\n"
+    "# huauv embedded default: Lee baseline, env 1, air -> water (SPEC §5 Table II), on a 0.25 m/s\n"
+    "# trajectory reference (the SPEC §4 step reference, reference_speed 0, overshoots the floor)\n"
     "scenario: env1\n"
-    "method: lee\n";
+    "method: lee\n"
+    "lee: {reference_speed: 0.25}\n";
 
 const char* const kQuickConfigYaml =
     "# huauv embedded quick experiment: a small DDPG agent on env 1 (minutes on a laptop)\n"
@@ -421,6 +423,7 @@ void fields(V& v, LeeParams& p) {
   v("angular_rate_gain", p.angular_rate_gain, nonneg);
   v("mass", p.mass, positive);
   v("gravity", p.gravity, positive);
+  v("reference_speed", p.reference_speed, nonneg);
 }
 template <class V>
 void fields(V& v, TaskParams& p) {

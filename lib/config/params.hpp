@@ -134,6 +134,10 @@ struct LeeParams {
   Vec3d angular_rate_gain = {0.4, 0.52, 0.18};
   double mass = 2.07675;
   double gravity = 9.81;
+  // Lee baseline only. 0: the SPEC §4 step reference (position reference at the target from
+  // the first step). > 0: the reference moves from the start to the target along the straight
+  // segment at this speed (m/s), with the matching velocity reference, as a RotorS trajectory.
+  double reference_speed = 0.0;
   // inertia for the controller model = VehicleParams::inertia (SPEC §4 "J as above")
 };
 

@@ -119,4 +119,16 @@ LeeReference position_reference(const Vector3& target) {
   return ref;
 }
 
+LeeReference trajectory_reference(const Vector3& start, const Vector3& target, double speed, double t) {
+  const Vector3 d = target - start;
+  const double length = d.norm();
+  const double s = speed * t;
+  if (!(speed > 0.0) || s >= length) return position_reference(target);
+  const Vector3 u = d / length;
+  LeeReference ref;
+  ref.position = start + s * u;
+  ref.velocity = speed * u;
+  return ref;
+}
+
 }  // namespace huauv

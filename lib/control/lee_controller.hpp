@@ -42,5 +42,9 @@ LeeReference velocity_command_reference(const Eigen::Vector3d& action, const Veh
 
 // SPEC §4 "Lee baseline": position reference at the target, yaw 0, zero velocity reference.
 LeeReference position_reference(const Vector3& target);
+// Lee baseline with lee.reference_speed > 0: the reference point leaves `start` at time 0 and
+// moves to `target` in a straight line at `speed` (m/s), velocity reference speed along the
+// segment while it moves; from arrival on it equals position_reference(target). Yaw 0.
+LeeReference trajectory_reference(const Vector3& start, const Vector3& target, double speed, double t);
 
 }  // namespace huauv

@@ -43,6 +43,7 @@ NavEnv::NavEnv(const ExperimentConfig& cfg)
 void NavEnv::reset(const Vector3& start, double start_yaw, const Vector3& target, std::uint64_t seed) {
   sim_->reset(start, start_yaw, seed);
   ep_ = EpisodeState{};
+  ep_.start = start;
   ep_.target = target;
   ep_.scan = sim_->range_scan();
   update_observation();
@@ -52,6 +53,7 @@ void NavEnv::reset_training(std::uint64_t seed, std::uint64_t episode_index) {
   const Scenario& s = cfg_.scenario;
   sim_->reset(to_vec(s.start), s.start_yaw, seed);
   ep_ = EpisodeState{};
+  ep_.start = to_vec(s.start);
   ep_.training = true;
   ep_.episode_index = episode_index;
   goal_rng_.reseed(Rng::derive(seed, kGoalStream));
@@ -168,8 +170,18 @@ StepResult NavEnv::step(const Eigen::Vector3d& action_in) {
 }
 
 StepResult NavEnv::step_lee_baseline() {
-  const LeeReference ref = position_reference(ep_.target);
-  return advance([&](const VehicleState&) { return ref; }, Eigen::Vector3d::Zero());
+  const double speed = cfg_.lee.reference_speed;
+  if (!(speed > 0.0)) {
+    const LeeReference ref = position_reference(ep_.target);
+    return advance([&](const VehicleState&) { return ref; }, Eigen::Vector3d::Zero());
+  }
+  // The reference is evaluated at the start of each control step, on the control-step clock.
+  int control_step = ep_.step * control_steps_per_env_step_;
+  return advance(
+      [&](const VehicleState&) {
+        return trajectory_reference(ep_.start, ep_.target, speed, cfg_.sim.control_dt * control_step++);
+      },
+      Eigen::Vector3d::Zero());
 }
 
 }  // namespace huauv

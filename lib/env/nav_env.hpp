@@ -34,6 +34,7 @@ struct StepResult {
 // Mutable per-episode data (MuJoCo "data"); the Scenario/params are the immutable model.
 struct EpisodeState {
   int step = 0;
+  Vector3 start = Vector3::Zero();   // where this episode began (Lee baseline trajectory)
   Vector3 target = Vector3::Zero();
   Eigen::Vector3d prev_action = Eigen::Vector3d::Zero();
   double t_air = 0.0;       // simulated s with z > 0
@@ -57,7 +58,8 @@ class NavEnv {
 
   // Agent step: action in [-1,1]^3 through the velocity-command bridge (SPEC §4).
   StepResult step(const Eigen::Vector3d& action);
-  // Lee baseline step: position reference at the target, yaw 0 (SPEC §4).
+  // Lee baseline step: position reference at the target, yaw 0 (SPEC §4); with
+  // lee.reference_speed > 0, a constant-speed straight trajectory from the start instead.
   StepResult step_lee_baseline();
 
   const Observation& observation() const { return obs_; }
