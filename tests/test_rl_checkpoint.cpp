@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -71,6 +72,21 @@ std::string load_error(Agent& agent, const std::uint8_t* p, std::size_t n) {
   return "";
 }
 std::string load_error(Agent& agent, const std::vector<std::uint8_t>& b) { return load_error(agent, b.data(), b.size()); }
+
+// agent.alpha_lr 0 is a fixed temperature: alpha stays exactly init_alpha through updates, while
+// the automatic temperature moves it.
+TEST(SacTemperature, ZeroAlphaLearningRateKeepsAlphaFixed) {
+  AgentParams p = tiny();
+  p.init_alpha = 0.05;
+  for (const double lr : {0.0, 1e-2}) {
+    p.alpha_lr = lr;
+    auto sac = make_agent(Method::sac, p, kObs, kAct, 42);
+    Rng env(7);
+    drive(*sac, env, 150);
+    if (lr == 0.0) EXPECT_EQ(sac->alpha(), std::exp(static_cast<double>(static_cast<float>(std::log(0.05)))));
+    else EXPECT_GT(std::fabs(sac->alpha() - 0.05), 1e-3);
+  }
+}
 
 class Checkpoint : public ::testing::TestWithParam<Method> {};
 

@@ -455,7 +455,7 @@ void fields(V& v, AgentParams& p) {
   v("critic_hidden", p.critic_hidden, Range{1, 65536});
   v("actor_lr", p.actor_lr, positive);
   v("critic_lr", p.critic_lr, positive);
-  v("alpha_lr", p.alpha_lr, positive);
+  v("alpha_lr", p.alpha_lr, nonneg);
   v("gamma", p.gamma, unit);
   v("tau", p.tau, Range{-1.0, 1.0});
   v("batch_size", p.batch_size, Range{1, 1e6});

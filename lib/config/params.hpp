@@ -179,7 +179,7 @@ struct AgentParams {
   std::vector<int> critic_hidden = {512, 512, 512};
   double actor_lr = 1e-3;
   double critic_lr = 1e-3;
-  double alpha_lr = 1e-3;
+  double alpha_lr = 1e-3;       // SAC temperature; 0 keeps alpha fixed at init_alpha
   double gamma = 0.99;
   double tau = -1.0;            // <0: per-method default (DDPG 0.001, SAC/TD3 0.01)
   int batch_size = 256;

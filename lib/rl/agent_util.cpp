@@ -43,7 +43,8 @@ void validate_params(const AgentParams& p, int obs_dim, int act_dim) {
   if (p.batch_size <= 0) bad("batch_size must be positive");
   if (p.buffer_size <= 0) bad("buffer_size must be positive");
   if (p.warmup < 0) bad("warmup must be >= 0");
-  if (!(p.actor_lr > 0) || !(p.critic_lr > 0) || !(p.alpha_lr > 0)) bad("learning rates must be positive");
+  if (!(p.actor_lr > 0) || !(p.critic_lr > 0)) bad("learning rates must be positive");
+  if (!(p.alpha_lr >= 0)) bad("alpha_lr must be >= 0 (0: fixed temperature)");
   if (!(p.gamma >= 0 && p.gamma <= 1)) bad("gamma must be in [0, 1]");
   if (p.tau > 1.0) bad("tau must be <= 1");
   if (p.grad_clip < 0) bad("grad_clip must be >= 0");

@@ -279,9 +279,12 @@ UpdateStats Sac::update() {
   float mean_logp = 0;
   st.actor_loss = nets_->actor_loss(batch_.s.data(), eps_.data(), n, alpha, &mean_logp);
   actor_opt_.step();
-  // Temperature step (alpha <- alpha - lambda grad J(alpha)), Sec. 5.
-  SacLearner<float>::alpha_loss(log_alpha_[0], mean_logp, static_cast<float>(p_.target_entropy), &log_alpha_grad_[0]);
-  alpha_opt_.step();
+  // Temperature step (alpha <- alpha - lambda grad J(alpha)), Sec. 5; alpha_lr 0: fixed alpha
+  // (the original SAC, Haarnoja et al. 2018a).
+  if (p_.alpha_lr > 0.0) {
+    SacLearner<float>::alpha_loss(log_alpha_[0], mean_logp, static_cast<float>(p_.target_entropy), &log_alpha_grad_[0]);
+    alpha_opt_.step();
+  }
   // Target step theta'_i <- tau theta_i + (1 - tau) theta'_i.
   polyak_update(nets_->q1_target.params(), nets_->q1.params(), nets_->q1.num_params(), tau_);
   polyak_update(nets_->q2_target.params(), nets_->q2.params(), nets_->q2.num_params(), tau_);
