@@ -165,6 +165,41 @@ TEST(ResumeErrors, ConfigChangeMissingAndCorruptCheckpoints) {
   EXPECT_THROW(load_agent_from_checkpoint((out / "none.bin").string(), *b), std::runtime_error);
 }
 
+// A checkpoint written before a config key existed (its identity lacks the line) resumes when
+// the key is at its default, and only then.
+TEST(ResumeErrors, IdentityFromAnOlderBinaryMatchesWhenNewKeysAreDefault) {
+  ExperimentConfig c = parse_config(yaml("sac"), "t.yaml");
+  c.seed = 17;
+  ExperimentConfig c0 = c;
+  c0.train.episodes = 0;
+  const std::string identity = dump_config(c0);
+  auto without = [](std::string s, const std::string& line) {
+    const auto at = s.find(line);
+    EXPECT_NE(at, std::string::npos) << line;
+    return at == std::string::npos ? s : s.erase(at, line.size());
+  };
+  const std::string older = without(without(identity, "  reference_speed: 0.0\n"), "  action_latency: 0.0\n");
+  EXPECT_TRUE(resume_config_matches(identity, c));
+  EXPECT_TRUE(resume_config_matches(older, c));
+  ExperimentConfig longer = c;
+  longer.train.episodes = 999;  // the run length may change
+  EXPECT_TRUE(resume_config_matches(older, longer));
+  ExperimentConfig moved = c;
+  moved.lee.reference_speed = 0.5;
+  EXPECT_FALSE(resume_config_matches(older, moved));
+  ExperimentConfig lagged = c;
+  lagged.task.action_latency = 0.1;
+  EXPECT_FALSE(resume_config_matches(older, lagged));
+  ExperimentConfig reseeded = c;
+  reseeded.seed = 18;
+  EXPECT_FALSE(resume_config_matches(older, reseeded));
+  // A key this binary does not know (written by a newer one) never matches.
+  std::string newer = identity;
+  newer.insert(newer.find("  action_latency"), "  future_option: 1.0\n");
+  EXPECT_FALSE(resume_config_matches(newer, c));
+  EXPECT_FALSE(resume_config_matches("not: [a config", c));
+}
+
 TEST(ResumeErrors, DamagedLogFallsBackToTheCheckpointSnapshot) {
   const ExperimentConfig c = parse_config(yaml("ddpg"), "t.yaml");
   const fs::path straight = dir("snap_straight"), damaged = dir("snap_damaged");

@@ -21,7 +21,7 @@ ExperimentConfig parse_config(const std::string& yaml_text, const std::string& s
 // The fully resolved config as YAML (every key, defaults filled in). parse_config(dump) == cfg.
 std::string dump_config(const ExperimentConfig& cfg);
 
-// The embedded default experiment (quickstart): a two-line config.
+// The embedded default experiment (quickstart): the Table II env-1 air -> water Lee baseline.
 extern const char* const kDefaultConfigYaml;
 // The embedded quick agent experiment (`huauv train quick`): small DDPG, 30 episodes.
 extern const char* const kQuickConfigYaml;

@@ -64,6 +64,27 @@ std::string config_identity(const ExperimentConfig& cfg) {
   return dump_config(c);
 }
 
+}  // namespace
+
+bool resume_config_matches(const std::string& stored, const ExperimentConfig& cfg) {
+  const std::string current = config_identity(cfg);
+  if (stored == current) return true;
+  // Re-read the stored identity so that this binary's defaults fill the keys it lacks. It holds
+  // train.episodes 0, below the config minimum, so it is read at 1 and compared at 0 again.
+  std::string text = stored;
+  const std::string zero = "\ntrain:\n  episodes: 0\n";
+  const auto at = text.find(zero);
+  if (at == std::string::npos) return false;
+  text.replace(at, zero.size(), "\ntrain:\n  episodes: 1\n");
+  try {
+    return config_identity(parse_config(text, "checkpoint config")) == current;
+  } catch (const ConfigError&) {
+    return false;  // a key this binary does not know (a newer binary wrote it), or a bad value
+  }
+}
+
+namespace {
+
 void write_text_atomic(const fs::path& p, const std::string& text) {
   const fs::path tmp = p.string() + ".tmp";
   {
@@ -109,7 +130,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     if (!fs::exists(ckpt_file))
       throw std::runtime_error("--resume: no checkpoint at " + ckpt_file + " (start without --resume)");
     const CheckpointHeader h = load_checkpoint(ckpt_file, *agent, loop);
-    if (h.config_identity != identity)
+    if (!resume_config_matches(h.config_identity, cfg))
       throw std::runtime_error("--resume: " + ckpt_file +
                                " was written with a different config or seed; refusing to mix runs "
                                "(only train.episodes / --episodes may change)");

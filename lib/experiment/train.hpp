@@ -53,6 +53,11 @@ struct TrainResult {
   std::string checkpoint;
 };
 
+// Resume check. `stored` is the config identity in a checkpoint, `cfg` this run's config: they
+// match when everything but train.episodes is equal. An identity written by an older binary,
+// which lacks keys added since, matches when those keys are at their defaults here.
+bool resume_config_matches(const std::string& stored, const ExperimentConfig& cfg);
+
 TrainResult run_training(const ExperimentConfig& cfg, const TrainOptions& opt, const std::atomic<bool>& stop,
                          const std::function<void(const TrainProgress&)>& progress = {});
 
