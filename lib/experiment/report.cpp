@@ -188,6 +188,27 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
         << (std::isfinite(ours_success) ? fmt("%.2f", ours_success - p.success) : "") << "\n";
   }
 
+  // Every evaluation file on its own (each training seed of a row, and the LEE rows).
+  std::ostringstream per_md, per_csv;
+  per_csv << "env,test,method,file,trials,t_air_mean,t_air_std,t_under_mean,t_under_std,success_pct\n";
+  for (const auto& [key, reps] : rows) {
+    const auto& [env, direction, method] = key;
+    for (const auto& r : reps) {
+      per_csv << env << "," << direction << "," << method << "," << r.file << "," << r.trials << ","
+              << fmt("%.4f,%.4f", r.t_air_mean, r.t_air_sd) << "," << fmt("%.4f,%.4f", r.t_under_mean, r.t_under_sd)
+              << "," << fmt("%.2f", r.success) << "\n";
+      if (reps.size() > 1)
+        per_md << "| " << env << " | " << direction << "-" << method << " | `" << r.file << "` | "
+               << fmt("%.2f ± %.2f", r.t_air_mean, r.t_air_sd) << " | " << fmt("%.2f ± %.2f", r.t_under_mean, r.t_under_sd)
+               << " | " << fmt("%.0f", r.success) << " | " << r.trials << " |\n";
+    }
+  }
+  if (!per_md.str().empty())
+    md << "\n## Per training seed\n\nMean ± std over the trials of each evaluation file (also in "
+          "`table2_seeds.csv`).\n\n| env | test | file | t_air (s) | t_under (s) | success (%) | trials |\n"
+          "|---|---|---|---|---|---|---|\n"
+       << per_md.str();
+
   // Provenance: commits, machine, training lengths and wall times, the configs.
   std::ostringstream prov;
   prov << "## Provenance\n\n";
@@ -248,10 +269,11 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
   };
   write(dir / "table2.md", md.str() + "\n" + prov.str());
   write(dir / "table2.csv", csv.str());
+  write(dir / "table2_seeds.csv", per_csv.str());
   write(dir / "provenance.md", prov.str());
   out << md.str();
   out << "wrote " << (dir / "table2.md").string() << ", " << (dir / "table2.csv").string() << ", "
-      << (dir / "provenance.md").string() << "\n";
+      << (dir / "table2_seeds.csv").string() << ", " << (dir / "provenance.md").string() << "\n";
   return 0;
 }
 
