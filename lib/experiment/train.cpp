@@ -78,7 +78,7 @@ bool resume_config_matches(const std::string& stored, const ExperimentConfig& cf
   text.replace(at, zero.size(), "\ntrain:\n  episodes: 1\n");
   try {
     return config_identity(parse_config(text, "checkpoint config")) == current;
-  } catch (const ConfigError&) {
+  } catch (const std::exception&) {
     return false;  // a key this binary does not know (a newer binary wrote it), or a bad value
   }
 }
