@@ -68,7 +68,10 @@ def fig_rewards(run, out):
                 continue
             ma, used_w = moving_average(ret, 300)
             seed = path.split("_s")[-1].split(os.sep)[0]
-            ax.plot(ep[used_w - 1:], ma, color=COLORS.get(method, None), label=f"{LABEL.get(method, method)} seed {seed}")
+            # One colour per method, one line style per training seed.
+            style = ("-", "--", ":", "-.")[int(seed) % 4 if seed.isdigit() else 0]
+            ax.plot(ep[used_w - 1:], ma, color=COLORS.get(method, None), linestyle=style,
+                    label=f"{LABEL.get(method, method)} seed {seed}")
         ax.set_xlabel("episode")
         ax.set_ylabel(f"return, moving average (window {used_w})")
         ax.set_title(f"Training reward, environment {env}")
