@@ -170,12 +170,9 @@ StepResult NavEnv::step(const Eigen::Vector3d& action_in) {
 }
 
 StepResult NavEnv::step_lee_baseline() {
+  // trajectory_reference is the SPEC §4 step reference for reference_speed 0. It is evaluated
+  // at the start of each control step, on the control-step clock.
   const double speed = cfg_.lee.reference_speed;
-  if (!(speed > 0.0)) {
-    const LeeReference ref = position_reference(ep_.target);
-    return advance([&](const VehicleState&) { return ref; }, Eigen::Vector3d::Zero());
-  }
-  // The reference is evaluated at the start of each control step, on the control-step clock.
   int control_step = ep_.step * control_steps_per_env_step_;
   return advance(
       [&](const VehicleState&) {
