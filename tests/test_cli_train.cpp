@@ -136,3 +136,111 @@ TEST(CliBench, JsonHasTheDocumentedKeys) {
   ASSERT_EQ(t.rc, 0);
   EXPECT_NE(t.out.find("ms/update"), std::string::npos) << t.out;
 }
+
+namespace {
+struct EvalRows {
+  std::vector<double> t_air, t_under, final_distance;
+  std::vector<std::int64_t> steps;
+  bool operator==(const EvalRows&) const = default;
+};
+EvalRows eval_rows(const fs::path& h5) {
+  huauv::io::H5Reader f(h5.string());
+  return {f.read_f64("/eval/t_air"), f.read_f64("/eval/t_under"), f.read_f64("/eval/final_distance"),
+          f.read_i64("/eval/steps")};
+}
+EvalRows row(const EvalRows& r, std::size_t i) {
+  return {{r.t_air.at(i)}, {r.t_under.at(i)}, {r.final_distance.at(i)}, {r.steps.at(i)}};
+}
+// A small SAC agent that updates from its first episode (warmup 64) and has wind, so that trials differ.
+const char* const kSmallSac =
+    "scenario: env1\nmethod: sac\n"
+    "agent: {actor_hidden: [32, 32], critic_hidden: [32, 32], batch_size: 32, buffer_size: 5000, warmup: 64}\n"
+    "task: {train_arrival_radius: 0.5, progress_reward: 10.0}\n"
+    "train: {eval_every: 0, keep_checkpoints_every: 2}\n";
+}  // namespace
+
+TEST(CliTrain, KeptCheckpointsEvaluateLikeTheRunsOwnAndIgnoreResumeIdentity) {
+  const fs::path out = tmp("kept");
+  fs::remove_all(out);
+  const fs::path cfg2 = tmp("kept2.yaml"), cfg1 = tmp("kept1.yaml");
+  { std::ofstream(cfg2) << kSmallSac; }
+  {
+    std::string t = kSmallSac;
+    t.replace(t.find("keep_checkpoints_every: 2"), 25, "keep_checkpoints_every: 1");
+    std::ofstream(cfg1) << t;
+  }
+  ASSERT_EQ(run("train " + cfg2.string() + " --episodes 2 --out " + out.string()).rc, 0);
+  EXPECT_TRUE(fs::exists(out / "checkpoints" / "ep00002.bin"));
+  EXPECT_FALSE(fs::exists(out / "checkpoints" / "ep00001.bin"));
+  // keep_checkpoints_every is an output option: a resume that changes it is accepted.
+  const CmdResult r = run("train " + cfg1.string() + " --episodes 4 --out " + out.string() + " --resume");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  for (const char* n : {"ep00002.bin", "ep00003.bin", "ep00004.bin"}) EXPECT_TRUE(fs::exists(out / "checkpoints" / n)) << n;
+  // The copy kept at the last episode is the same policy as checkpoint.bin; the one kept two
+  // episodes (and hundreds of updates) earlier is another.
+  auto ev = [&](const std::string& ck, const std::string& name) {
+    const fs::path h5 = tmp(name);
+    const CmdResult e = run("eval " + cfg2.string() + " --checkpoint " + ck + " --trials 3 --seed 5 --out " + h5.string());
+    EXPECT_EQ(e.rc, 0) << e.out;
+    return eval_rows(h5);
+  };
+  const EvalRows last = ev((out / "checkpoint.bin").string(), "k_last.h5");
+  EXPECT_TRUE(ev((out / "checkpoints" / "ep00004.bin").string(), "k4.h5") == last);
+  EXPECT_FALSE(ev((out / "checkpoints" / "ep00002.bin").string(), "k2.h5") == last);
+}
+
+TEST(CliEval, ExploreIsReproduciblePerTrialAndOffByDefault) {
+  const fs::path out = tmp("explore_run");
+  fs::remove_all(out);
+  const fs::path det = tmp("sac_det.yaml"), exp = tmp("sac_exp.yaml");
+  { std::ofstream(det) << kSmallSac; }
+  { std::ofstream(exp) << kSmallSac << "eval: {explore: true}\n"; }
+  ASSERT_EQ(run("train " + det.string() + " --episodes 2 --out " + out.string()).rc, 0);
+  const std::string ck = (out / "checkpoint.bin").string();
+  auto ev = [&](const fs::path& c, const std::string& args, const std::string& name) {
+    const fs::path h5 = tmp(name);
+    const CmdResult e = run("eval " + c.string() + " --checkpoint " + ck + " " + args + " --out " + h5.string());
+    EXPECT_EQ(e.rc, 0) << e.out;
+    return h5;
+  };
+  const fs::path d = ev(det, "--trials 3 --seed 100", "e_det.h5");
+  const fs::path a = ev(exp, "--trials 3 --seed 100", "e_a.h5");
+  const fs::path b = ev(exp, "--trials 3 --seed 100", "e_b.h5");
+  const fs::path c = ev(exp, "--trials 1 --seed 102", "e_c.h5");
+  EXPECT_EQ(huauv::io::H5Reader(d.string()).get_attr_string("/", "policy"), "deterministic");
+  EXPECT_EQ(huauv::io::H5Reader(a.string()).get_attr_string("/", "policy"), "explore");
+  // Bit-identical for one seed; trial i depends on its own seed S + i only, not on the trials
+  // before it; and sampling the policy changes the trials.
+  EXPECT_TRUE(eval_rows(a) == eval_rows(b));
+  EXPECT_TRUE(row(eval_rows(a), 2) == eval_rows(c));
+  EXPECT_FALSE(eval_rows(a) == eval_rows(d));
+}
+
+TEST(CliEval, DdpgExploreAtZeroSigmaIsTheDeterministicActorAndLeeRefusesExplore) {
+  const fs::path out = tmp("explore_ddpg");
+  fs::remove_all(out);
+  ASSERT_EQ(run("train quick --episodes 2 --out " + out.string()).rc, 0);
+  const std::string ck = (out / "checkpoint.bin").string();
+  const fs::path base = tmp("ddpg.yaml"), zero = tmp("ddpg0.yaml"), noisy = tmp("ddpg1.yaml");
+  const std::string body =
+      "scenario: env1\nmethod: ddpg\n"
+      "agent: {actor_hidden: [64, 64], critic_hidden: [64, 64], batch_size: 64, buffer_size: 20000, warmup: 256}\n";
+  { std::ofstream(base) << body; }
+  { std::ofstream(zero) << body << "eval: {explore: true, noise_sigma: 0}\n"; }
+  { std::ofstream(noisy) << body << "eval: {explore: true, noise_sigma: 0.3}\n"; }
+  auto ev = [&](const fs::path& c, const std::string& name) {
+    const fs::path h5 = tmp(name);
+    const CmdResult e = run("eval " + c.string() + " --checkpoint " + ck + " --trials 3 --out " + h5.string());
+    EXPECT_EQ(e.rc, 0) << e.out;
+    return eval_rows(h5);
+  };
+  const EvalRows d = ev(base, "d_det.h5");
+  EXPECT_TRUE(ev(zero, "d_zero.h5") == d);
+  EXPECT_FALSE(ev(noisy, "d_noisy.h5") == d);
+  const fs::path lee = tmp("lee_explore.yaml");
+  { std::ofstream(lee) << "scenario: env1\nmethod: lee\neval:\n  explore: true\n"; }
+  const CmdResult r = run("eval " + lee.string() + " --trials 1 --out " + tmp("lee_x.h5").string());
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find(lee.string() + ":4:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("eval.explore"), std::string::npos) << r.out;
+}

@@ -481,11 +481,14 @@ void fields(V& v, TrainParams& p) {
   v("episodes", p.episodes, Range{1, 1e8});
   v("eval_every", p.eval_every, Range{0, 1e8});
   v("checkpoint_every", p.checkpoint_every, Range{1, 1e8});
+  v("keep_checkpoints_every", p.keep_checkpoints_every, Range{0, 1e8});
   v("log_steps", p.log_steps);
 }
 template <class V>
 void fields(V& v, EvalParams& p) {
   v("trials", p.trials, Range{1, 1e7});
+  v("explore", p.explore);
+  v("noise_sigma", p.noise_sigma, Range{0, 10});
 }
 // Top level, except `scenario`, which is handled separately (name or mapping with overrides).
 template <class V>
@@ -672,6 +675,8 @@ void validate_impl(const ExperimentConfig& c, const std::string& source,
     if (r[0] > r[1]) fail(std::string("task.") + k, "lower bound exceeds upper bound");
   }
   if (c.agent.batch_size > c.agent.buffer_size) fail("agent.batch_size", "must not exceed agent.buffer_size");
+  if (c.eval.explore && c.method == Method::lee)
+    fail("eval.explore", "method lee has no exploration; set it for ddpg, sac or td3 only");
   // Poses: inside the tank interior, between floor and ceiling, outside every riser.
   auto check_point = [&](const std::string& key, const Vec3d& p) {
     const double w = s.tank_half_width;

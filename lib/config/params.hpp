@@ -208,11 +208,21 @@ struct TrainParams {
   int episodes = 1000;
   int eval_every = 10;          // every 10th episode is a deterministic evaluation episode
   int checkpoint_every = 50;
+  // > 0: also keep a copy of the checkpoint every this many episodes, as checkpoints/epNNNNN.bin,
+  // to evaluate the policy along training (the authors saved one every 20 episodes and tested
+  // a chosen one). An output option only: not part of the config identity that resume checks.
+  int keep_checkpoints_every = 0;
   bool log_steps = false;       // per-step actions and positions in the HDF5 file
 };
 
 struct EvalParams {
   int trials = 100;
+  // false (SPEC §5): the DDPG/TD3 actor without noise, the SAC mean action through tanh.
+  // true: act as in a training episode, which is what the authors' published scripts did in
+  // their test runs (is_training stays True): SAC samples its policy, DDPG and TD3 add their
+  // exploration noise at noise_sigma. The noise stream of trial i comes from its seed S + i.
+  bool explore = false;
+  double noise_sigma = 0.075;  // the authors' DDPG script's OU max_sigma, its test-time value
 };
 
 struct ExperimentConfig {

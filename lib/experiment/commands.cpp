@@ -51,13 +51,15 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
                        " needs --checkpoint PATH (a checkpoint.bin written by `huauv train`)");
     agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
     load_agent_from_checkpoint(cmd.checkpoint, *agent);
-    policy = [a = agent.get()](const Observation& o) {
+    policy = [a = agent.get(), explore = cfg.eval.explore](const Observation& o) {
       float act[kActDim];
-      a->act(o.data(), act, /*explore=*/false);
+      a->act(o.data(), act, explore);
       return Eigen::Vector3d(act[0], act[1], act[2]);
     };
   }
   EvalOptions opt;
+  if (agent && cfg.eval.explore)
+    opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
   opt.trials = cmd.trials;
   opt.seed = cmd.seed;
   opt.out = cmd.out;

@@ -12,6 +12,9 @@ namespace huauv {
 
 namespace {
 
+// Rng::derive stream of the policy noise of an evaluation trial (the simulator uses 101-103).
+constexpr std::uint64_t kPolicyNoiseStream = 201;
+
 using io::Column;
 using io::DType;
 
@@ -181,6 +184,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     file->set_attr("/", "target", std::vector<double>{target.x(), target.y(), target.z()});
     file->set_attr("/", "trials_requested", opt.trials);
     file->set_attr("/", "checkpoint", opt.checkpoint);
+    file->set_attr("/", "policy", lee ? "lee" : cfg.eval.explore ? "explore" : "deterministic");
     trials_t = &file->table("/eval", eval_columns());
     if (opt.record_trajectories) traj_t = &file->table("/trajectory", trajectory_columns());
   }
@@ -195,6 +199,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
       break;
     }
     const std::uint64_t seed = opt.seed + static_cast<std::uint64_t>(i);
+    if (opt.begin_trial) opt.begin_trial(Rng::derive(seed, kPolicyNoiseStream));
     StepObserver obs;
     if (traj_t)
       obs = [&](const NavEnv& e, int step, const Eigen::Vector3d& a, double rew) { write_step(*traj_t, i, step, e, a, rew, lee); };

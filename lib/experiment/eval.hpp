@@ -22,6 +22,9 @@ struct EvalOptions {
   std::optional<Vector3> start, target;  // override the scenario's test pair
   bool record_trajectories = true;
   std::string checkpoint;              // provenance only (the caller builds the policy)
+  // Called before trial i with the trial's policy-noise seed (derived from S + i), so that a
+  // stochastic policy gives each trial its own reproducible stream, independent of trial order.
+  std::function<void(std::uint64_t)> begin_trial;
 };
 
 // Called after reset (step 0, zero action, zero reward) and after every env step.

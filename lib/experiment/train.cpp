@@ -61,6 +61,7 @@ const std::vector<Column>& step_columns() {
 std::string config_identity(const ExperimentConfig& cfg) {
   ExperimentConfig c = cfg;
   c.train.episodes = 0;
+  c.train.keep_checkpoints_every = 0;  // output only
   return dump_config(c);
 }
 
@@ -109,6 +110,11 @@ bool finished_log_intact(const fs::path& h5_file, int episodes) {
 }  // namespace
 
 std::string checkpoint_path(const std::string& out_dir) { return (fs::path(out_dir) / "checkpoint.bin").string(); }
+std::string kept_checkpoint_path(const std::string& out_dir, int episode) {
+  char name[32];
+  std::snprintf(name, sizeof name, "ep%05d.bin", episode);
+  return (fs::path(out_dir) / "checkpoints" / name).string();
+}
 
 TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt, const std::atomic<bool>& stop,
                          const std::function<void(const TrainProgress&)>& progress) {
@@ -319,6 +325,11 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
       progress(p);
     }
     if (loop.episode % cfg.train.checkpoint_every == 0 && loop.episode < opt.episodes) save();
+    if (cfg.train.keep_checkpoints_every > 0 && loop.episode % cfg.train.keep_checkpoints_every == 0) {
+      const std::string kept = kept_checkpoint_path(opt.out_dir, loop.episode);
+      fs::create_directories(fs::path(kept).parent_path());
+      save_checkpoint(kept, identity, *agent, loop);
+    }
   }
   save();
   file->commit(loop.episode >= opt.episodes);

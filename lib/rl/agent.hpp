@@ -31,6 +31,10 @@ class Agent {
   virtual UpdateStats update() = 0;
   // Resets the OU state and decays the noise sigma.
   virtual void end_episode() = 0;
+  // For evaluation with explore: restarts the action-noise stream from seed, zeroes the OU
+  // state and sets the noise sigma (DDPG, TD3; SAC samples its policy and ignores it).
+  // Training never calls it.
+  virtual void reset_exploration(std::uint64_t seed, double noise_sigma) = 0;
   // Everything needed to continue bit-exactly: weights, targets, Adam moments and steps,
   // log_alpha and its Adam, the replay buffer, noise state and sigma, every Rng, counters.
   virtual void save(ByteWriter&) const = 0;

@@ -53,6 +53,11 @@ class Ddpg final : public Agent {
   std::size_t buffer_size() const override { return static_cast<std::size_t>(buffer_.size()); }
   UpdateStats update() override;
   void end_episode() override { noise_.end_episode(); }
+  void reset_exploration(std::uint64_t seed, double noise_sigma) override {
+    noise_rng_.reseed(seed);
+    noise_.reset();
+    noise_.set_sigma(noise_sigma);
+  }
   void save(ByteWriter& w) const override;
   void load(ByteReader& r) override;
   Method method() const override { return Method::ddpg; }

@@ -37,6 +37,7 @@ class ExplorationNoise {
     }
   }
   void reset() { std::fill(x_.begin(), x_.end(), 0.0); }
+  void set_sigma(double sigma) { sigma_ = sigma; }
   void end_episode() {
     reset();
     sigma_ = std::max(sigma_ * decay_, sigma_min_);

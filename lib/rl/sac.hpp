@@ -66,6 +66,7 @@ class Sac final : public Agent {
   std::size_t buffer_size() const override { return static_cast<std::size_t>(buffer_.size()); }
   UpdateStats update() override;
   void end_episode() override {}
+  void reset_exploration(std::uint64_t seed, double /*noise_sigma*/) override { noise_rng_.reseed(seed); }
   void save(ByteWriter& w) const override;
   void load(ByteReader& r) override;
   Method method() const override { return Method::sac; }
