@@ -214,6 +214,20 @@ TEST(CliEval, ExploreIsReproduciblePerTrialAndOffByDefault) {
   EXPECT_TRUE(eval_rows(a) == eval_rows(b));
   EXPECT_TRUE(row(eval_rows(a), 2) == eval_rows(c));
   EXPECT_FALSE(eval_rows(a) == eval_rows(d));
+  // `huauv report` marks the sampled file as outside the SPEC §5 protocol, and only that one.
+  const fs::path rep = tmp("explore_report");
+  fs::remove_all(rep);
+  fs::create_directories(rep / "eval");
+  fs::copy_file(a, rep / "eval" / "env1_air_water_sac_s0.h5");
+  fs::copy_file(d, rep / "eval" / "env1_air_water_sac_s1.h5");
+  const CmdResult r = run("report " + rep.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::string md = slurp(rep / "table2.md"), seeds = slurp(rep / "table2_seeds.csv");
+  EXPECT_NE(md.find("Not the SPEC §5 protocol:** 1 evaluation file(s)"), std::string::npos) << md;
+  EXPECT_NE(md.find("`env1_air_water_sac_s0.h5`."), std::string::npos) << md;
+  EXPECT_NE(seeds.find("env1_air_water_sac_s0.h5,3,"), std::string::npos) << seeds;
+  EXPECT_NE(seeds.find(",explore\n"), std::string::npos) << seeds;
+  EXPECT_NE(seeds.find(",deterministic\n"), std::string::npos) << seeds;
 }
 
 TEST(CliEval, DdpgExploreAtZeroSigmaIsTheDeterministicActorAndLeeRefusesExplore) {

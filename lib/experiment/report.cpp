@@ -43,6 +43,7 @@ struct Replicate {
   double t_air_mean, t_air_sd, t_under_mean, t_under_sd, success;
   int trials;
   bool complete;
+  std::string policy;  // the eval file's `policy` attribute (files older than it: deterministic)
 };
 
 double mean(const std::vector<double>& v) {
@@ -110,6 +111,7 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     if (e.path().extension() == ".h5") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   std::map<std::string, std::string> configs;  // file -> config
+  std::vector<std::string> explore_files;
   for (const auto& f : files) {
     io::H5Reader r(f);
     if (!r.has_attr("/", "kind") || r.get_attr_string("/", "kind") != "eval") continue;
@@ -129,6 +131,8 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     rep.success = 100.0 * mean(su);
     rep.trials = static_cast<int>(su.size());
     rep.complete = r.get_attr_int("/", "complete") == 1;
+    rep.policy = r.has_attr("/", "policy") ? r.get_attr_string("/", "policy") : method == "LEE" ? "lee" : "deterministic";
+    if (rep.policy == "explore") explore_files.push_back(rep.file);
     rows[{env, direction, method}].push_back(rep);
     configs[rep.file] = r.get_attr_string("/", "config");
   }
@@ -139,6 +143,12 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
   md << "Mean ± std over the trials of each evaluation (failed trials included), success in %. "
         "With several training seeds, each cell is the mean over seeds ± the 95 % confidence "
         "interval of that mean (Student t), and `seeds` gives their number. Paper values: SPEC §7.\n\n";
+  if (!explore_files.empty()) {
+    md << "**Not the SPEC §5 protocol:** " << explore_files.size()
+       << " evaluation file(s) sampled the policy or added action noise (`eval.explore: true`):";
+    for (const auto& f : explore_files) md << " `" << f << "`";
+    md << ".\n\n";
+  }
   md << "| env | test | t_air (s) | t_under (s) | success (%) | paper t_air | paper t_under | paper success | Δ success | seeds | trials |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "env,test,method,t_air_mean,t_air_std,t_under_mean,t_under_std,success_pct,success_ci95,seeds,trials,"
@@ -190,13 +200,13 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
 
   // Every evaluation file on its own (each training seed of a row, and the LEE rows).
   std::ostringstream per_md, per_csv;
-  per_csv << "env,test,method,file,trials,t_air_mean,t_air_std,t_under_mean,t_under_std,success_pct\n";
+  per_csv << "env,test,method,file,trials,t_air_mean,t_air_std,t_under_mean,t_under_std,success_pct,policy\n";
   for (const auto& [key, reps] : rows) {
     const auto& [env, direction, method] = key;
     for (const auto& r : reps) {
       per_csv << env << "," << direction << "," << method << "," << r.file << "," << r.trials << ","
               << fmt("%.4f,%.4f", r.t_air_mean, r.t_air_sd) << "," << fmt("%.4f,%.4f", r.t_under_mean, r.t_under_sd)
-              << "," << fmt("%.2f", r.success) << "\n";
+              << "," << fmt("%.2f", r.success) << "," << r.policy << "\n";
       if (reps.size() > 1)
         per_md << "| " << env << " | " << direction << "-" << method << " | `" << r.file << "` | "
                << fmt("%.2f ± %.2f", r.t_air_mean, r.t_air_sd) << " | " << fmt("%.2f ± %.2f", r.t_under_mean, r.t_under_sd)
