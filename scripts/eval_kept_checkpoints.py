@@ -67,6 +67,7 @@ def main():
     os.makedirs(out, exist_ok=True)
 
     rows = []
+    ran = 0
     for name in kept:
         episode = int(name[2:-4])
         for s, t in pairs:
@@ -79,6 +80,7 @@ def main():
                 r = subprocess.run(cmd, capture_output=True, text=True)
                 if r.returncode != 0:
                     sys.exit(f"eval_kept_checkpoints: {' '.join(cmd)} failed ({r.returncode}):\n{r.stdout}{r.stderr}")
+                ran += 1
             with h5py.File(h5, "r") as f:
                 g = f["eval"]
                 ta, tu = g["t_air"][:], g["t_under"][:]
@@ -113,7 +115,7 @@ def main():
     fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(out, f"kept_checkpoints.{ext}"), dpi=150)
-    print(f"wrote {csv_path} and kept_checkpoints.png/.pdf")
+    print(f"wrote {csv_path} and kept_checkpoints.png/.pdf ({ran} evaluations run, {len(rows) - ran} reused)")
 
 
 if __name__ == "__main__":

@@ -27,3 +27,9 @@ add_test(NAME reproduce_table2_quick
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_quick.sh ${CMAKE_BINARY_DIR}/reproduce_quick)
 set_tests_properties(reproduce_table2_quick PROPERTIES TIMEOUT 600
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+
+# scripts/eval_kept_checkpoints.py against direct evaluations of the kept checkpoints.
+add_test(NAME eval_kept_checkpoints_quick
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_kept_quick.sh ${CMAKE_BINARY_DIR}/eval_kept_quick)
+set_tests_properties(eval_kept_checkpoints_quick PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")

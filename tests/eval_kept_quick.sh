@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# CTest: scripts/eval_kept_checkpoints.py on a tiny SAC run with a checkpoint kept every
+# episode. Its CSV must hold one row per kept checkpoint and direction, each equal to a direct
+# `huauv eval` of that checkpoint, and a rerun must evaluate nothing again.
+set -euo pipefail
+OUT="$1"
+BIN="${HUAUV_BIN:?}"
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+rm -rf "$OUT"; mkdir -p "$OUT"
+cat > "$OUT/sac.yaml" <<YAML
+scenario: env1
+method: sac
+agent: {actor_hidden: [32, 32], critic_hidden: [32, 32], batch_size: 32, buffer_size: 5000, warmup: 64}
+task: {max_steps: 60, train_arrival_radius: 0.5, progress_reward: 10.0}
+train: {episodes: 3, eval_every: 0, keep_checkpoints_every: 1}
+YAML
+"$BIN" train "$OUT/sac.yaml" --out "$OUT/run" > "$OUT/train.log"
+/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 3 --paper 72 75 > "$OUT/kept.txt"
+CSV="$OUT/run/kept_eval/kept_checkpoints.csv"
+[ "$(tail -n +2 "$CSV" | wc -l)" = 6 ] || { echo "expected 6 rows"; cat "$CSV"; exit 1; }
+[ -s "$OUT/run/kept_eval/kept_checkpoints.png" ] && [ -s "$OUT/run/kept_eval/kept_checkpoints.pdf" ] || { echo "no figure"; exit 1; }
+# Episode 2, water -> air, evaluated directly: same success and times as its CSV row.
+"$BIN" eval "$OUT/run/config.yaml" --checkpoint "$OUT/run/checkpoints/ep00002.bin" --start 2,3,-1 --target 0,0,2.5 \
+  --trials 3 --seed 1000 --no-trajectories --out "$OUT/direct.h5" > "$OUT/direct.txt"
+/usr/bin/python3 - "$OUT/direct.h5" "$CSV" <<'PY'
+import csv, sys, h5py, numpy as np
+g = h5py.File(sys.argv[1], "r")["eval"]
+row = [r for r in csv.DictReader(open(sys.argv[2])) if r["episode"] == "2" and r["direction"] == "water_air"][0]
+want = {"success_pct": np.mean(g["success"][:]) * 100, "t_air_mean": g["t_air"][:].mean(), "t_under_std": g["t_under"][:].std()}
+for k, v in want.items():
+    assert f"{v:.2f}" == row[k], (k, v, row[k])
+PY
+grep -q "(6 evaluations run, 0 reused)" "$OUT/kept.txt" || { echo "first run"; cat "$OUT/kept.txt"; exit 1; }
+# Resumable: a rerun evaluates nothing again and writes the same CSV.
+cp "$CSV" "$OUT/first.csv"
+/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 3 > "$OUT/rerun.txt"
+grep -q "(0 evaluations run, 6 reused)" "$OUT/rerun.txt" || { echo "rerun"; cat "$OUT/rerun.txt"; exit 1; }
+cmp -s "$CSV" "$OUT/first.csv" || { echo "rerun changed the CSV"; exit 1; }
+# More trials than a file holds: that file is evaluated again.
+/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 4 > "$OUT/more.txt"
+grep -q "(6 evaluations run, 0 reused)" "$OUT/more.txt" || { echo "--trials 4"; cat "$OUT/more.txt"; exit 1; }
+# A run without kept checkpoints is a clear error.
+set +e; /usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT" > "$OUT/err.txt" 2>&1; rc=$?; set -e
+[ "$rc" != 0 ] && grep -q "keep_checkpoints_every" "$OUT/err.txt" || { echo "missing checkpoints: rc=$rc"; cat "$OUT/err.txt"; exit 1; }
+echo "eval_kept_checkpoints ok"
