@@ -206,11 +206,21 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   io::Table& ep_table = file->table("/episodes", episode_columns());
   io::Table* step_table = cfg.train.log_steps ? &file->table("/steps", step_columns()) : nullptr;
 
+  const int keep_every = cfg.train.keep_checkpoints_every;
+  auto keep_due = [&]() { return keep_every > 0 && loop.episode % keep_every == 0; };
+  // A kept copy is a byte copy of the checkpoint taken with its train.snapshot.h5.
   auto save = [&]() {
     file->set_attr("/", "episodes_completed", loop.episode);
     loop.step_rows = step_table ? step_table->rows() : 0;
     file->snapshot(h5_snapshot.string());  // flushes, then copies
     save_checkpoint(ckpt_file, identity, *agent, loop);
+    if (keep_due()) {
+      const fs::path kept = kept_checkpoint_path(opt.out_dir, loop.episode);
+      fs::create_directories(kept.parent_path());
+      const fs::path tmp = kept.string() + ".tmp";
+      fs::copy_file(ckpt_file, tmp, fs::copy_options::overwrite_existing);
+      fs::rename(tmp, kept);
+    }
   };
 
   NavEnv env(cfg);
@@ -324,12 +334,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
       p.last = &rec;
       progress(p);
     }
-    if (loop.episode % cfg.train.checkpoint_every == 0 && loop.episode < opt.episodes) save();
-    if (cfg.train.keep_checkpoints_every > 0 && loop.episode % cfg.train.keep_checkpoints_every == 0) {
-      const std::string kept = kept_checkpoint_path(opt.out_dir, loop.episode);
-      fs::create_directories(fs::path(kept).parent_path());
-      save_checkpoint(kept, identity, *agent, loop);
-    }
+    if (loop.episode < opt.episodes && (loop.episode % cfg.train.checkpoint_every == 0 || keep_due())) save();
   }
   save();
   file->commit(loop.episode >= opt.episodes);

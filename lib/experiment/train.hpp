@@ -63,7 +63,8 @@ TrainResult run_training(const ExperimentConfig& cfg, const TrainOptions& opt, c
 
 // DIR/checkpoint.bin (format: experiment/checkpoint.hpp).
 std::string checkpoint_path(const std::string& out_dir);
-// OUT/checkpoints/epNNNNN.bin, the copy kept after `episode` episodes (train.keep_checkpoints_every).
+// OUT/checkpoints/epNNNNN.bin: a copy of checkpoint.bin as saved after `episode` episodes
+// (train.keep_checkpoints_every).
 std::string kept_checkpoint_path(const std::string& out_dir, int episode);
 
 }  // namespace huauv

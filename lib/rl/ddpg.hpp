@@ -55,8 +55,7 @@ class Ddpg final : public Agent {
   void end_episode() override { noise_.end_episode(); }
   void reset_exploration(std::uint64_t seed, double noise_sigma) override {
     noise_rng_.reseed(seed);
-    noise_.reset();
-    noise_.set_sigma(noise_sigma);
+    noise_.restart(noise_sigma);
   }
   void save(ByteWriter& w) const override;
   void load(ByteReader& r) override;

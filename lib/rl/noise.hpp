@@ -37,7 +37,11 @@ class ExplorationNoise {
     }
   }
   void reset() { std::fill(x_.begin(), x_.end(), 0.0); }
-  void set_sigma(double sigma) { sigma_ = sigma; }
+  // State 0 and sigma set, as at the start of an evaluation trial with explore.
+  void restart(double sigma) {
+    reset();
+    sigma_ = sigma;
+  }
   void end_episode() {
     reset();
     sigma_ = std::max(sigma_ * decay_, sigma_min_);
