@@ -176,6 +176,15 @@ TEST(CliTrain, KeptCheckpointsEvaluateLikeTheRunsOwnAndIgnoreResumeIdentity) {
   const CmdResult r = run("train " + cfg1.string() + " --episodes 4 --out " + out.string() + " --resume");
   ASSERT_EQ(r.rc, 0) << r.out;
   for (const char* n : {"ep00002.bin", "ep00003.bin", "ep00004.bin"}) EXPECT_TRUE(fs::exists(out / "checkpoints" / n)) << n;
+  // --keep-checkpoints-every overrides the YAML's 2 (5 is not a multiple of 2), also on resume.
+  const CmdResult r5 = run("train " + cfg2.string() + " --episodes 5 --out " + out.string() +
+                           " --resume --keep-checkpoints-every 5");
+  ASSERT_EQ(r5.rc, 0) << r5.out;
+  EXPECT_TRUE(fs::exists(out / "checkpoints" / "ep00005.bin"));
+  const CmdResult bad = run("train " + cfg2.string() + " --episodes 6 --out " + out.string() +
+                            " --resume --keep-checkpoints-every -1");
+  EXPECT_EQ(bad.rc, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--keep-checkpoints-every"), std::string::npos) << bad.out;
   // The copy kept at the last episode is the same policy as checkpoint.bin; the one kept two
   // episodes (and hundreds of updates) earlier is another.
   auto ev = [&](const std::string& ck, const std::string& name) {
@@ -185,7 +194,7 @@ TEST(CliTrain, KeptCheckpointsEvaluateLikeTheRunsOwnAndIgnoreResumeIdentity) {
     return eval_rows(h5);
   };
   const EvalRows last = ev((out / "checkpoint.bin").string(), "k_last.h5");
-  EXPECT_TRUE(ev((out / "checkpoints" / "ep00004.bin").string(), "k4.h5") == last);
+  EXPECT_TRUE(ev((out / "checkpoints" / "ep00005.bin").string(), "k5.h5") == last);
   EXPECT_FALSE(ev((out / "checkpoints" / "ep00002.bin").string(), "k2.h5") == last);
 }
 

@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   auto* train = app.add_subcommand("train", "Train a DDPG, SAC or TD3 agent (SPEC §5 protocol)");
   std::string train_config, train_out = "run";
   int train_episodes = -1;
+  std::optional<int> train_keep_every;
   std::optional<std::uint64_t> train_seed;
   bool train_resume = false;
   train->add_option("CONFIG", train_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
@@ -93,6 +94,10 @@ int main(int argc, char** argv) {
   train->add_option("--seed", train_seed, "seed (default: config seed)");
   train->add_option("--out", train_out, "output directory");
   train->add_flag("--resume", train_resume, "continue from the last checkpoint in --out");
+  train->add_option("--keep-checkpoints-every", train_keep_every,
+                    "also keep OUT/checkpoints/epNNNNN.bin every N episodes, 0 = none (default: "
+                    "train.keep_checkpoints_every); an output option, so a resume may change it")
+      ->check(CLI::NonNegativeNumber);
 
   // --- config show
   auto* config = app.add_subcommand("config", "Config utilities");
@@ -144,6 +149,7 @@ int main(int argc, char** argv) {
     if (*train) {
       auto c = load(train_config);
       huauv::TrainCommand cmd;
+      if (train_keep_every) c.cfg.train.keep_checkpoints_every = *train_keep_every;
       cmd.episodes = train_episodes > 0 ? train_episodes : c.cfg.train.episodes;
       cmd.seed = train_seed.value_or(c.cfg.seed);
       cmd.out = train_out;
