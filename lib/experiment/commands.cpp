@@ -58,8 +58,10 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
     };
   }
   EvalOptions opt;
-  if (agent && cfg.eval.explore)
+  if (agent && cfg.eval.explore) {
+    opt.policy_kind = "explore";
     opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
+  }
   opt.trials = cmd.trials;
   opt.seed = cmd.seed;
   opt.out = cmd.out;

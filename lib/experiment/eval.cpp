@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "config/config.hpp"
 #include "experiment/version.hpp"
@@ -167,6 +168,10 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
   const Vector3 target =
       opt.target.value_or(Vector3(cfg.scenario.target[0], cfg.scenario.target[1], cfg.scenario.target[2]));
   const bool lee = !policy;
+  if (!lee && opt.policy_kind != "deterministic" && opt.policy_kind != "explore")
+    throw std::invalid_argument("run_eval: policy_kind must be deterministic or explore, not '" + opt.policy_kind + "'");
+  if (!lee && opt.policy_kind == "explore" && !opt.begin_trial)
+    throw std::invalid_argument("run_eval: an explore policy needs begin_trial to seed its noise per trial");
 
   std::optional<io::H5Output> file;
   io::Table* trials_t = nullptr;
@@ -184,7 +189,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     file->set_attr("/", "target", std::vector<double>{target.x(), target.y(), target.z()});
     file->set_attr("/", "trials_requested", opt.trials);
     file->set_attr("/", "checkpoint", opt.checkpoint);
-    file->set_attr("/", "policy", lee ? "lee" : cfg.eval.explore ? "explore" : "deterministic");
+    file->set_attr("/", "policy", lee ? std::string("lee") : opt.policy_kind);
     trials_t = &file->table("/eval", eval_columns());
     if (opt.record_trajectories) traj_t = &file->table("/trajectory", trajectory_columns());
   }

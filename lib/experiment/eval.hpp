@@ -22,6 +22,10 @@ struct EvalOptions {
   std::optional<Vector3> start, target;  // override the scenario's test pair
   bool record_trajectories = true;
   std::string checkpoint;              // provenance only (the caller builds the policy)
+  // What the caller's policy is, for the file's `policy` attribute: "deterministic" (SPEC §5)
+  // or "explore" (eval.explore). run_eval writes "lee" for an empty policy and refuses a
+  // kind that contradicts the policy it is given.
+  std::string policy_kind = "deterministic";
   // Called before trial i with the trial's policy-noise seed (derived from S + i), so that a
   // stochastic policy gives each trial its own reproducible stream, independent of trial order.
   std::function<void(std::uint64_t)> begin_trial;
