@@ -166,9 +166,12 @@ TEST(SacGradient, TwinCriticLoss) {
   Rng init(11);
   SacLearner<double> L(small_params(), kObs, kAct, kN, init);
   const Data d(12);
-  auto loss = [&] { return L.critic_loss(d.s.data(), d.a.data(), d.y.data(), kN, LossKind::mse); };
-  check_gradient(L.q1, loss, "SAC Q1");
-  check_gradient(L.q2, loss, "SAC Q2");
+  // MSE (SPEC §6) and Huber (agent.critic_loss: huber, configs/sac_r025_huber_env*.yaml).
+  for (LossKind kind : {LossKind::mse, LossKind::huber}) {
+    auto loss = [&] { return L.critic_loss(d.s.data(), d.a.data(), d.y.data(), kN, kind); };
+    check_gradient(L.q1, loss, kind == LossKind::huber ? "SAC Q1 (Huber)" : "SAC Q1");
+    check_gradient(L.q2, loss, kind == LossKind::huber ? "SAC Q2 (Huber)" : "SAC Q2");
+  }
 }
 
 TEST(SacGradient, ActorLossThroughSampleLogProbAndTanh) {
@@ -313,3 +316,18 @@ TEST(Td3Targets, SmoothedClippedDoubleQ) {
 }
 
 }  // namespace
+
+// agent.critic_loss: "auto" keeps each method's paper loss (SPEC §6: DDPG Huber in the authors'
+// code, SAC MSE); an explicit value applies to every method.
+TEST(CriticLoss, AutoIsPerMethodAndAnExplicitValueWins) {
+  AgentParams p;
+  EXPECT_EQ(resolve_critic_loss(p, Method::ddpg), LossKind::huber);
+  EXPECT_EQ(resolve_critic_loss(p, Method::sac), LossKind::mse);
+  EXPECT_EQ(resolve_critic_loss(p, Method::td3), LossKind::mse);
+  p.critic_loss = "huber";
+  EXPECT_EQ(resolve_critic_loss(p, Method::sac), LossKind::huber);
+  p.critic_loss = "mse";
+  EXPECT_EQ(resolve_critic_loss(p, Method::ddpg), LossKind::mse);
+  p.critic_loss = "l1";
+  EXPECT_THROW(resolve_critic_loss(p, Method::sac), std::invalid_argument);
+}
