@@ -12,7 +12,8 @@
 
 namespace huauv {
 
-// Deterministic policy: observation -> action in [-1,1]^3. Empty = the Lee baseline.
+// Policy: observation -> action in [-1,1]^3, deterministic or (with EvalOptions::begin_trial
+// seeding its noise) sampled. Empty = the Lee baseline.
 using Policy = std::function<Eigen::Vector3d(const Observation&)>;
 
 struct EvalOptions {
