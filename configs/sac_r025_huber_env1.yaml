@@ -1,5 +1,5 @@
 # sac_r025_env1.yaml with a Huber critic loss (delta 1, as the DDPG's), everything else equal:
-# the env-1 half of `scripts/reproduce_table2.sh --preset huber` (see sac_r025_huber_env2.yaml).
+# the env-1 SAC of results/ (`scripts/reproduce_table2.sh`; see sac_r025_huber_env2.yaml).
 scenario: env1
 method: sac
 agent:

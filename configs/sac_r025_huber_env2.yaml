@@ -1,6 +1,7 @@
-# sac_r025_env2.yaml with a Huber critic loss (delta 1, as the DDPG's), everything else equal
-# (`scripts/reproduce_table2.sh --preset huber`). Why: with the MSE loss the env-2 SAC critics drift away in every run (mean Q
-# from about 25 to 50-5 000, critic loss from about 5 to 90-770 000), while the env-1 SAC
+# sac_r025_env2.yaml with a Huber critic loss (delta 1, as the DDPG's), everything else equal:
+# the env-2 SAC of results/ (`scripts/reproduce_table2.sh`). Why: with the MSE loss the env-2
+# SAC critics drift in every run (the critic loss of a 250-episode block grows 57-22 000x,
+# and mean Q passes 1 000 in two runs) and the agent never learns env 2, while the env-1 SAC
 # and the Huber-loss DDPG stay put (results/ablations.md, "Critic loss").
 scenario: env2
 method: sac

@@ -7,11 +7,11 @@
 # Resumable: rerun the same command after an interruption. Finished steps are skipped (a step
 # is finished when OUT/.done/<step> exists) and training resumes from its checkpoint.
 #
-# Usage: scripts/reproduce_table2.sh [--out DIR] [--seeds K] [--quick] [--preset results|huber|code|paper]
+# Usage: scripts/reproduce_table2.sh [--out DIR] [--seeds K] [--quick] [--preset results|mse|code|paper]
 #   --preset  results (default): the configs behind results/: configs/ddpg_small_env{1,2}.yaml,
-#             configs/sac_r025_env{1,2}.yaml;
-#             huber: results with a Huber SAC critic loss, configs/sac_r025_huber_env{1,2}.yaml;
-#             code: *_code_env*; paper: the paper's 3x512 networks
+#             configs/sac_r025_huber_env{1,2}.yaml;
+#             mse: as results with the SAC's MSE critic loss, configs/sac_r025_env{1,2}.yaml
+#             (results/sac_mse/); code: *_code_env*; paper: the paper's 3x512 networks
 #   --quick   minutes-long smoke version (tiny networks, few episodes, 10 trials); CTest runs it
 #   --seeds K repeats the DRL rows over K training seeds (0..K-1)
 set -euo pipefail
@@ -34,11 +34,11 @@ while [ $# -gt 0 ]; do
 done
 # Config file stems per method and env: CFG_<method>_<env>.
 case "$PRESET" in
-  results) CFG_ddpg_1=ddpg_small_env1; CFG_ddpg_2=ddpg_small_env2; CFG_sac_1=sac_r025_env1; CFG_sac_2=sac_r025_env2 ;;
-  huber) CFG_ddpg_1=ddpg_small_env1; CFG_ddpg_2=ddpg_small_env2; CFG_sac_1=sac_r025_huber_env1; CFG_sac_2=sac_r025_huber_env2 ;;
+  results) CFG_ddpg_1=ddpg_small_env1; CFG_ddpg_2=ddpg_small_env2; CFG_sac_1=sac_r025_huber_env1; CFG_sac_2=sac_r025_huber_env2 ;;
+  mse) CFG_ddpg_1=ddpg_small_env1; CFG_ddpg_2=ddpg_small_env2; CFG_sac_1=sac_r025_env1; CFG_sac_2=sac_r025_env2 ;;
   code) CFG_ddpg_1=ddpg_code_env1; CFG_ddpg_2=ddpg_code_env2; CFG_sac_1=sac_code_env1; CFG_sac_2=sac_code_env2 ;;
   paper) CFG_ddpg_1=ddpg_env1; CFG_ddpg_2=ddpg_env2; CFG_sac_1=sac_env1; CFG_sac_2=sac_env2 ;;
-  *) echo "--preset must be results, huber, code or paper" >&2; exit 2 ;;
+  *) echo "--preset must be results, mse, code or paper" >&2; exit 2 ;;
 esac
 [ -x "$BIN" ] || { echo "reproduce_table2: $BIN not built (run scripts/build.sh)" >&2; exit 1; }
 mkdir -p "$OUT"/{train,eval,logs,configs,.done}
