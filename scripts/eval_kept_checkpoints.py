@@ -54,7 +54,7 @@ def main():
 
     ckpt_dir = os.path.join(a.train_dir, "checkpoints")
     if not os.path.isdir(ckpt_dir):
-        sys.exit(f"eval_kept_checkpoints: {ckpt_dir} does not exist (train with train.keep_checkpoints_every: N)")
+        sys.exit(f"eval_kept_checkpoints: {ckpt_dir} does not exist (train with --keep-checkpoints-every N, or train.keep_checkpoints_every: N)")
     kept = sorted(n for n in os.listdir(ckpt_dir) if n.startswith("ep") and n.endswith(".bin"))
     if not kept:
         sys.exit(f"eval_kept_checkpoints: no ep*.bin in {ckpt_dir}")

@@ -26,14 +26,23 @@ const Policy kConstant = [](const Observation&) { return Eigen::Vector3d(1.0, 0.
 std::string policy_attr(const fs::path& h5) {
   return io::H5Reader(h5.string()).get_attr_string("/", "policy");
 }
-}  // namespace
 
-TEST(RunEval, PolicyAttributeIsTheCallersKind) {
+// The default env-1 experiment, never stopped, with short evaluations and no trajectories.
+class RunEval : public ::testing::Test {
+ protected:
+  EvalOptions options(int trials) const {
+    EvalOptions opt;
+    opt.trials = trials;
+    opt.record_trajectories = false;
+    return opt;
+  }
   const ExperimentConfig cfg = env1();
   std::atomic<bool> stop{false};
-  EvalOptions opt;
-  opt.trials = 2;
-  opt.record_trajectories = false;
+};
+}  // namespace
+
+TEST_F(RunEval, PolicyAttributeIsTheCallersKind) {
+  EvalOptions opt = options(2);
 
   opt.out = tmp("lee.h5").string();
   run_eval(cfg, "", opt, Policy{}, stop);
@@ -65,12 +74,8 @@ TEST(RunEval, PolicyAttributeIsTheCallersKind) {
   EXPECT_EQ(seen41[0], seen[1]);
 }
 
-TEST(RunEval, RefusesAKindThatContradictsThePolicy) {
-  const ExperimentConfig cfg = env1();
-  std::atomic<bool> stop{false};
-  EvalOptions opt;
-  opt.trials = 1;
-  opt.record_trajectories = false;
+TEST_F(RunEval, RefusesAKindThatContradictsThePolicy) {
+  EvalOptions opt = options(1);
   opt.out = tmp("refused.h5").string();
   fs::remove(opt.out);
 
