@@ -81,6 +81,10 @@ TEST_F(RunEval, RefusesAKindThatContradictsThePolicy) {
 
   opt.policy_kind = "explore";  // no begin_trial: the noise would not be seeded per trial
   EXPECT_THROW(run_eval(cfg, "", opt, kConstant, stop), std::invalid_argument);
+  opt.policy_kind = "continued_training";  // begin_trial but no on_transition: nothing would learn
+  opt.begin_trial = [](std::uint64_t) {};
+  EXPECT_THROW(run_eval(cfg, "", opt, kConstant, stop), std::invalid_argument);
+  opt.begin_trial = {};
   opt.policy_kind = "sampled";
   EXPECT_THROW(run_eval(cfg, "", opt, kConstant, stop), std::invalid_argument);
   EXPECT_FALSE(fs::exists(opt.out));

@@ -489,6 +489,7 @@ void fields(V& v, EvalParams& p) {
   v("trials", p.trials, Range{1, 1e7});
   v("explore", p.explore);
   v("noise_sigma", p.noise_sigma, Range{0, 10});
+  v("continue_training", p.continue_training);
 }
 // Top level, except `scenario`, which is handled separately (name or mapping with overrides).
 template <class V>
@@ -677,6 +678,11 @@ void validate_impl(const ExperimentConfig& c, const std::string& source,
   if (c.agent.batch_size > c.agent.buffer_size) fail("agent.batch_size", "must not exceed agent.buffer_size");
   if (c.eval.explore && c.method == Method::lee)
     fail("eval.explore", "method lee has no exploration; set it for ddpg, sac or td3 only");
+  if (c.eval.continue_training && c.method == Method::lee)
+    fail("eval.continue_training", "method lee has no networks to train; set it for ddpg, sac or td3 only");
+  if (c.eval.continue_training && c.eval.explore)
+    fail("eval.continue_training",
+         "already explores in 9 of every 10 trials (as the authors' scripts); leave eval.explore false");
   // Poses: inside the tank interior, between floor and ceiling, outside every riser.
   auto check_point = [&](const std::string& key, const Vec3d& p) {
     const double w = s.tank_half_width;

@@ -9,6 +9,7 @@
 
 #include "config/config.hpp"
 #include "experiment/checkpoint.hpp"
+#include "experiment/continued_training.hpp"
 #include "experiment/train.hpp"
 #include "experiment/version.hpp"
 #include "rl/agent.hpp"
@@ -58,7 +59,12 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
     };
   }
   EvalOptions opt;
-  if (agent && cfg.eval.explore) {
+  std::optional<ContinuedTrainingTest> continued;
+  if (agent && cfg.eval.continue_training) {
+    continued.emplace(cfg, *agent, cmd.seed);
+    continued->attach(opt);
+    policy = continued->policy();
+  } else if (agent && cfg.eval.explore) {
     opt.policy_kind = "explore";
     opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
   }
@@ -75,6 +81,8 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
       run_eval(checked, dump_config(checked), opt, policy, stop, [&](int, const TrialResult& r) { steps += r.steps; });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out << s.line() << "\n";
+  if (continued)
+    spdlog::info("continued training: {} transitions stored, {} updates", continued->stored(), continued->updates());
   spdlog::info("{} trials, {} env steps in {:.2f} s ({:.0f} env steps/s); wrote {}", s.trials, steps, wall,
                wall > 0 ? steps / wall : 0.0, cmd.out);
   return s.interrupted ? 130 : 0;

@@ -91,7 +91,7 @@ double stdev(const std::vector<double>& v) {
 }  // namespace
 
 TrialResult run_trial(NavEnv& env, const Vector3& start, double start_yaw, const Vector3& target, std::uint64_t seed,
-                      const Policy& policy, const StepObserver& observer) {
+                      const Policy& policy, const StepObserver& observer, const TransitionHook& on_transition) {
   env.reset(start, start_yaw, target, seed);
   if (observer) observer(env, 0, Eigen::Vector3d::Zero(), 0.0);
   TrialResult r;
@@ -99,8 +99,10 @@ TrialResult run_trial(NavEnv& env, const Vector3& start, double start_yaw, const
     StepResult sr;
     Eigen::Vector3d action = Eigen::Vector3d::Zero();
     if (policy) {
-      action = policy(env.observation());
+      const Observation s = env.observation();
+      action = policy(s);
       sr = env.step(action);
+      if (on_transition) on_transition(s, action, sr, env.observation());
     } else {
       sr = env.step_lee_baseline();
     }
@@ -168,10 +170,14 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
   const Vector3 target =
       opt.target.value_or(Vector3(cfg.scenario.target[0], cfg.scenario.target[1], cfg.scenario.target[2]));
   const bool lee = !policy;
-  if (!lee && opt.policy_kind != "deterministic" && opt.policy_kind != "explore")
-    throw std::invalid_argument("run_eval: policy_kind must be deterministic or explore, not '" + opt.policy_kind + "'");
-  if (!lee && opt.policy_kind == "explore" && !opt.begin_trial)
-    throw std::invalid_argument("run_eval: an explore policy needs begin_trial to seed its noise per trial");
+  if (!lee && opt.policy_kind != "deterministic" && opt.policy_kind != "explore" &&
+      opt.policy_kind != "continued_training")
+    throw std::invalid_argument("run_eval: policy_kind must be deterministic, explore or continued_training, not '" +
+                                opt.policy_kind + "'");
+  if (!lee && opt.policy_kind != "deterministic" && !opt.begin_trial)
+    throw std::invalid_argument("run_eval: an " + opt.policy_kind + " policy needs begin_trial to seed its noise per trial");
+  if (!lee && (opt.policy_kind == "continued_training") != static_cast<bool>(opt.on_transition))
+    throw std::invalid_argument("run_eval: on_transition is given exactly when policy_kind is continued_training");
 
   std::optional<io::H5Output> file;
   io::Table* trials_t = nullptr;
@@ -208,7 +214,8 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     StepObserver obs;
     if (traj_t)
       obs = [&](const NavEnv& e, int step, const Eigen::Vector3d& a, double rew) { write_step(*traj_t, i, step, e, a, rew, lee); };
-    const TrialResult r = run_trial(env, start, cfg.scenario.start_yaw, target, seed, policy, obs);
+    const TrialResult r = run_trial(env, start, cfg.scenario.start_yaw, target, seed, policy, obs,
+                                    lee ? TransitionHook{} : opt.on_transition);
     results.push_back(r);
     if (trials_t) {
       io::Table& t = *trials_t;

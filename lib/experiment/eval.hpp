@@ -23,13 +23,16 @@ struct EvalOptions {
   std::optional<Vector3> start, target;  // override the scenario's test pair
   bool record_trajectories = true;
   std::string checkpoint;              // provenance only (the caller builds the policy)
-  // What the caller's policy is, for the file's `policy` attribute: "deterministic" (SPEC §5)
-  // or "explore" (eval.explore). run_eval writes "lee" for an empty policy and refuses a
-  // kind that contradicts the policy it is given.
+  // What the caller's policy is, for the file's `policy` attribute: "deterministic" (SPEC §5),
+  // "explore" (eval.explore) or "continued_training" (eval.continue_training). run_eval writes
+  // "lee" for an empty policy and refuses a kind that contradicts the policy it is given.
   std::string policy_kind = "deterministic";
   // Called before trial i with the trial's policy-noise seed (derived from S + i), so that a
   // stochastic policy gives each trial its own reproducible stream, independent of trial order.
   std::function<void(std::uint64_t)> begin_trial;
+  // Called after every env step of an agent's trial with the transition (s, a, result, s'),
+  // for a policy that keeps learning during the test (eval.continue_training).
+  std::function<void(const Observation&, const Eigen::Vector3d&, const StepResult&, const Observation&)> on_transition;
 };
 
 // Called after reset (step 0, zero action, zero reward) and after every env step.
@@ -53,9 +56,13 @@ struct EvalSummary {
   std::string line() const;  // the one-line summary `huauv eval` prints
 };
 
-// Runs one trial; `observer` (optional) sees every step.
+using TransitionHook = decltype(EvalOptions::on_transition);
+
+// Runs one trial; `observer` (optional) sees every step, `on_transition` (optional) every
+// agent transition.
 TrialResult run_trial(NavEnv& env, const Vector3& start, double start_yaw, const Vector3& target,
-                      std::uint64_t seed, const Policy& policy, const StepObserver& observer = {});
+                      std::uint64_t seed, const Policy& policy, const StepObserver& observer = {},
+                      const TransitionHook& on_transition = {});
 
 EvalSummary summarize(const std::vector<TrialResult>& r, int requested);
 

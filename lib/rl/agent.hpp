@@ -40,6 +40,12 @@ class Agent {
   virtual void save(ByteWriter&) const = 0;
   // Throws FormatError (agent unchanged) on a truncated, corrupt or mismatching checkpoint.
   virtual void load(ByteReader&) = 0;
+  // What the authors' scripts' load_models keeps of a saved agent, loaded into this (freshly
+  // made) one; its optimisers, replay buffer, temperature, noise and counters stay new. SAC:
+  // the policy and twin critics, targets := critics. DDPG/TD3: the target actor and critics
+  // (what the authors' DDPG saves) into both the online and the target networks.
+  // std::invalid_argument if `trained` is another method or its networks differ in shape.
+  virtual void load_networks_from(const Agent& trained) = 0;
   virtual Method method() const = 0;
   virtual double alpha() const { return 0.0; }
 };

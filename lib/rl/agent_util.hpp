@@ -2,7 +2,9 @@
 // checkpoint envelope / shape checks.
 #pragma once
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -93,6 +95,14 @@ template <class T>
 void read_params(ByteReader& r, const std::string& name, Mlp<T>& net) {
   r.expect_tag(name);
   r.get_array(net.params(), net.num_params(), (name + " parameters").c_str());
+}
+
+// dst's parameters := src's (the networks' shapes must match: std::invalid_argument otherwise).
+template <class T>
+void copy_params(Mlp<T>& dst, const Mlp<T>& src, const char* name) {
+  if (dst.sizes() != src.sizes())
+    throw std::invalid_argument(std::string("load_networks_from: the ") + name + " networks differ in shape");
+  std::copy(src.params(), src.params() + src.num_params(), dst.params());
 }
 
 }  // namespace huauv::rl

@@ -214,4 +214,16 @@ void Ddpg::load(ByteReader& r) {
   *this = std::move(fresh);
 }
 
+void Ddpg::load_networks_from(const Agent& trained) {
+  const auto* t = dynamic_cast<const Ddpg*>(&trained);
+  if (!t) throw std::invalid_argument("load_networks_from: the trained agent is not a DDPG agent");
+  auto& n = *nets_;
+  const auto& src = *t->nets_;
+  // The authors' DDPG saves its target networks and loads them into both.
+  copy_params(n.actor, src.actor_target, "actor");
+  copy_params(n.actor_target, src.actor_target, "actor");
+  copy_params(n.critic, src.critic_target, "critic");
+  copy_params(n.critic_target, src.critic_target, "critic");
+}
+
 }  // namespace huauv::rl

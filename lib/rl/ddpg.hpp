@@ -59,6 +59,7 @@ class Ddpg final : public Agent {
   }
   void save(ByteWriter& w) const override;
   void load(ByteReader& r) override;
+  void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::ddpg; }
 
   const DdpgLearner<float>& learner() const { return *nets_; }

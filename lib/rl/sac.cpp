@@ -346,4 +346,16 @@ void Sac::load(ByteReader& r) {
   *this = std::move(fresh);
 }
 
+void Sac::load_networks_from(const Agent& trained) {
+  const auto* t = dynamic_cast<const Sac*>(&trained);
+  if (!t) throw std::invalid_argument("load_networks_from: the trained agent is not a SAC agent");
+  auto& n = *nets_;
+  const auto& src = *t->nets_;
+  copy_params(n.actor, src.actor, "actor");
+  copy_params(n.q1, src.q1, "critic 1");
+  copy_params(n.q2, src.q2, "critic 2");
+  copy_params(n.q1_target, src.q1, "critic 1");  // hard_update(critic_target, critic)
+  copy_params(n.q2_target, src.q2, "critic 2");
+}
+
 }  // namespace huauv::rl

@@ -69,6 +69,7 @@ class Sac final : public Agent {
   void reset_exploration(std::uint64_t seed, double /*noise_sigma*/) override { noise_rng_.reseed(seed); }
   void save(ByteWriter& w) const override;
   void load(ByteReader& r) override;
+  void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::sac; }
   double alpha() const override;
 

@@ -241,4 +241,18 @@ void Td3::load(ByteReader& r) {
   *this = std::move(fresh);
 }
 
+void Td3::load_networks_from(const Agent& trained) {
+  const auto* t = dynamic_cast<const Td3*>(&trained);
+  if (!t) throw std::invalid_argument("load_networks_from: the trained agent is not a TD3 agent");
+  auto& n = *nets_;
+  const auto& src = *t->nets_;
+  // As the authors' DDPG (TD3 is not in the paper): the target networks into both.
+  copy_params(n.actor, src.actor_target, "actor");
+  copy_params(n.actor_target, src.actor_target, "actor");
+  copy_params(n.q1, src.q1_target, "critic 1");
+  copy_params(n.q1_target, src.q1_target, "critic 1");
+  copy_params(n.q2, src.q2_target, "critic 2");
+  copy_params(n.q2_target, src.q2_target, "critic 2");
+}
+
 }  // namespace huauv::rl

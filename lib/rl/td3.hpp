@@ -57,6 +57,7 @@ class Td3 final : public Agent {
   }
   void save(ByteWriter& w) const override;
   void load(ByteReader& r) override;
+  void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::td3; }
 
   const Td3Learner<float>& learner() const { return *nets_; }

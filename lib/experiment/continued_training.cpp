@@ -1,0 +1,59 @@
+#include "experiment/continued_training.hpp"
+
+#include <stdexcept>
+
+namespace huauv {
+
+namespace {
+// Rng::derive stream of the restarted agent (initial weights, then replay sampling).
+constexpr std::uint64_t kRestartStream = 301;
+
+AgentParams restart_params(const ExperimentConfig& cfg) {
+  AgentParams p = cfg.agent;
+  p.init_alpha = ContinuedTrainingTest::kRestartAlpha;
+  return p;
+}
+}  // namespace
+
+ContinuedTrainingTest::ContinuedTrainingTest(const ExperimentConfig& cfg, const rl::Agent& trained, std::uint64_t seed)
+    : warmup_(cfg.agent.warmup),
+      arrival_repeats_(cfg.agent.arrival_repeats),
+      noise_sigma_(cfg.eval.noise_sigma),
+      agent_(rl::make_agent(cfg.method, restart_params(cfg), kObsDim, kActDim, Rng::derive(seed, kRestartStream))) {
+  agent_->load_networks_from(trained);
+}
+
+void ContinuedTrainingTest::attach(EvalOptions& opt) {
+  opt.policy_kind = "continued_training";
+  opt.begin_trial = [this](std::uint64_t noise_seed) {
+    ++trial_;
+    agent_->reset_exploration(noise_seed, noise_sigma_);
+  };
+  opt.on_transition = [this](const Observation& s, const Eigen::Vector3d& a, const StepResult& r,
+                             const Observation& s2) { on_transition(s, a, r, s2); };
+}
+
+Policy ContinuedTrainingTest::policy() {
+  return [this](const Observation& o) {
+    if (trial_ < 0) throw std::logic_error("ContinuedTrainingTest: policy called before begin_trial");
+    float act[kActDim];
+    agent_->act(o.data(), act, trial_explores(trial_));
+    return Eigen::Vector3d(act[0], act[1], act[2]);
+  };
+}
+
+void ContinuedTrainingTest::on_transition(const Observation& s, const Eigen::Vector3d& a, const StepResult& r,
+                                          const Observation& s2) {
+  const bool explores = trial_explores(trial_);
+  // The authors' condition: stored in training episodes, and in evaluating ones while the
+  // buffer is still filling.
+  if (explores || agent_->buffer_size() <= static_cast<std::size_t>(warmup_)) {
+    const float af[kActDim] = {static_cast<float>(a.x()), static_cast<float>(a.y()), static_cast<float>(a.z())};
+    const int pushes = r.arrived ? arrival_repeats_ : 1;
+    for (int k = 0; k < pushes; ++k) agent_->store(s.data(), af, static_cast<float>(r.reward), s2.data(), r.collision);
+    stored_ += pushes;
+  }
+  if (explores && agent_->update().updated) ++updates_;
+}
+
+}  // namespace huauv
