@@ -159,7 +159,18 @@ TEST(ContinuedTraining, DeterministicEveryTenthTrialAndOneUpdatePerStepElsewhere
   const fs::path h5 = test::tmp_path("huauv_lib_continued_", "ct.h5");
   const Run a = run(h5.string());
   ASSERT_EQ(a.trials.size(), static_cast<std::size_t>(trials));
-  EXPECT_EQ(io::H5Reader(h5.string()).get_attr_string("/", "policy"), "continued_training");
+  {
+    const io::H5Reader f(h5.string());
+    EXPECT_EQ(f.get_attr_string("/", "policy"), "continued_training");
+    // The file's learner columns are the learner after each trial: no update before trial 1
+    // leaves alpha at the restart value; updates then lower it (the target entropy -3 is far
+    // below a policy at alpha 1).
+    EXPECT_EQ(f.read_i64("/eval/updates"), a.updates);
+    const std::vector<double> alpha = f.read_f64("/eval/alpha");
+    ASSERT_EQ(alpha.size(), static_cast<std::size_t>(trials));
+    EXPECT_DOUBLE_EQ(alpha[0], ContinuedTrainingTest::kRestartAlpha);
+    EXPECT_LT(alpha.back(), alpha[0]);
+  }
 
   // Trial 0 acts deterministically with the trained networks: it is the deterministic
   // evaluation's trial 0 of the same seed.

@@ -64,9 +64,12 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
     continued.emplace(cfg, *agent, cmd.seed);
     continued->attach(opt);
     policy = continued->policy();
-  } else if (agent && cfg.eval.explore) {
-    opt.policy_kind = "explore";
-    opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
+  } else if (agent) {
+    opt.learner_state = [a = agent.get()] { return LearnerState{a->alpha(), 0}; };
+    if (cfg.eval.explore) {
+      opt.policy_kind = "explore";
+      opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
+    }
   }
   opt.trials = cmd.trials;
   opt.seed = cmd.seed;

@@ -31,6 +31,7 @@ void ContinuedTrainingTest::attach(EvalOptions& opt) {
   };
   opt.on_transition = [this](const Observation& s, const Eigen::Vector3d& a, const StepResult& r,
                              const Observation& s2) { on_transition(s, a, r, s2); };
+  opt.learner_state = [this] { return LearnerState{agent_->alpha(), updates_}; };
 }
 
 Policy ContinuedTrainingTest::policy() {

@@ -32,7 +32,7 @@ class ContinuedTrainingTest {
   // (rl::Agent::load_networks_from).
   ContinuedTrainingTest(const ExperimentConfig& cfg, const rl::Agent& trained, std::uint64_t seed);
 
-  // Sets opt's policy_kind, begin_trial and on_transition; `policy()` is the policy to pass
+  // Sets opt's policy_kind, begin_trial, on_transition and learner_state; `policy()` is the policy to pass
   // to run_eval with it. Trials must run in order, once each (run_eval does).
   void attach(EvalOptions& opt);
   Policy policy();

@@ -30,6 +30,8 @@ const std::vector<Column>& eval_columns() {
       {"t_under", DType::f64, 1, "s", "simulated time with z <= 0"},
       {"steps", DType::i32, 1, "", "env steps (0.2 s each)"},
       {"final_distance", DType::f64, 1, "m", "distance to the target at the end"},
+      {"alpha", DType::f64, 1, "", "SAC temperature after the trial (0 for DDPG, TD3 and lee)"},
+      {"updates", DType::i64, 1, "", "network updates made during this evaluation so far (eval.continue_training)"},
   };
   return cols;
 }
@@ -228,6 +230,9 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
       t.put(6, r.t_under);
       t.put(7, r.steps);
       t.put(8, r.final_distance);
+      const LearnerState ls = opt.learner_state ? opt.learner_state() : LearnerState{};
+      t.put(9, ls.alpha);
+      t.put(10, ls.updates);
       t.end_row();
     }
     if (on_trial) on_trial(i, r);

@@ -16,6 +16,12 @@ namespace huauv {
 // seeding its noise) sampled. Empty = the Lee baseline.
 using Policy = std::function<Eigen::Vector3d(const Observation&)>;
 
+// The learner after a trial, for the /eval columns `alpha` and `updates`.
+struct LearnerState {
+  double alpha = 0;          // SAC temperature (0 for DDPG, TD3 and lee)
+  std::int64_t updates = 0;  // network updates made during this evaluation so far
+};
+
 struct EvalOptions {
   int trials = 100;
   std::uint64_t seed = 0;
@@ -33,6 +39,8 @@ struct EvalOptions {
   // Called after every env step of an agent's trial with the transition (s, a, result, s'),
   // for a policy that keeps learning during the test (eval.continue_training).
   std::function<void(const Observation&, const Eigen::Vector3d&, const StepResult&, const Observation&)> on_transition;
+  // Read after every trial (empty: zeros).
+  std::function<LearnerState()> learner_state;
 };
 
 // Called after reset (step 0, zero action, zero reward) and after every env step.
