@@ -233,10 +233,44 @@ TEST(CliEval, ExploreIsReproduciblePerTrialAndOffByDefault) {
   ASSERT_EQ(r.rc, 0) << r.out;
   const std::string md = slurp(rep / "table2.md"), seeds = slurp(rep / "table2_seeds.csv");
   EXPECT_NE(md.find("Not the SPEC §5 protocol:** 1 evaluation file(s)"), std::string::npos) << md;
-  EXPECT_NE(md.find("`env1_air_water_sac_s0.h5`."), std::string::npos) << md;
+  EXPECT_NE(md.find("`env1_air_water_sac_s0.h5` (explore)."), std::string::npos) << md;
+  EXPECT_EQ(md.find("env1_air_water_sac_s1.h5` ("), std::string::npos) << md;
   EXPECT_NE(seeds.find("env1_air_water_sac_s0.h5,3,"), std::string::npos) << seeds;
   EXPECT_NE(seeds.find(",explore\n"), std::string::npos) << seeds;
   EXPECT_NE(seeds.find(",deterministic\n"), std::string::npos) << seeds;
+}
+
+TEST(CliEval, ContinueTrainingUpdatesInNineOfTenTrialsAndIsReproducible) {
+  const fs::path out = tmp("continued_run");
+  fs::remove_all(out);
+  const fs::path det = tmp("sac_ct_det.yaml"), ct = tmp("sac_ct.yaml");
+  { std::ofstream(det) << kSmallSac; }
+  { std::ofstream(ct) << kSmallSac << "eval: {continue_training: true}\n"; }
+  ASSERT_EQ(run("train " + det.string() + " --episodes 2 --out " + out.string()).rc, 0);
+  const std::string ck = (out / "checkpoint.bin").string();
+  auto ev = [&](const fs::path& c, const std::string& name) {
+    const fs::path h5 = tmp(name);
+    const CmdResult e = run("eval " + c.string() + " --checkpoint " + ck + " --trials 12 --seed 100 --out " + h5.string());
+    EXPECT_EQ(e.rc, 0) << e.out;
+    return h5;
+  };
+  const fs::path d = ev(det, "ct_det.h5"), a = ev(ct, "ct_a.h5"), b = ev(ct, "ct_b.h5");
+  const huauv::io::H5Reader fa(a.string());
+  EXPECT_EQ(fa.get_attr_string("/", "policy"), "continued_training");
+  EXPECT_TRUE(eval_rows(a) == eval_rows(b));
+  EXPECT_TRUE(row(eval_rows(a), 0) == row(eval_rows(d), 0));  // trial 0: the trained networks, deterministic
+  const auto upd = fa.read_i64("/eval/updates"), steps = fa.read_i64("/eval/steps");
+  EXPECT_EQ(upd[0], 0);
+  EXPECT_EQ(upd[10], upd[9]);  // deterministic again, past the warmup of 64
+  EXPECT_EQ(upd[11] - upd[10], steps[11]);
+  EXPECT_TRUE(huauv::io::H5Reader(d.string()).read_i64("/eval/updates") == std::vector<std::int64_t>(12, 0));
+  // The report marks it as outside the SPEC §5 protocol.
+  const fs::path rep = tmp("continued_report");
+  fs::remove_all(rep);
+  fs::create_directories(rep / "eval");
+  fs::copy_file(a, rep / "eval" / "env1_air_water_sac_s0.h5");
+  ASSERT_EQ(run("report " + rep.string()).rc, 0);
+  EXPECT_NE(slurp(rep / "table2.md").find("`env1_air_water_sac_s0.h5` (continued_training)."), std::string::npos);
 }
 
 TEST(CliEval, DdpgExploreAtZeroSigmaIsTheDeterministicActorAndLeeRefusesExplore) {

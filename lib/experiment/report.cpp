@@ -132,7 +132,8 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     rep.trials = static_cast<int>(su.size());
     rep.complete = r.get_attr_int("/", "complete") == 1;
     rep.policy = r.has_attr("/", "policy") ? r.get_attr_string("/", "policy") : method == "LEE" ? "lee" : "deterministic";
-    if (rep.policy == "explore") explore_files.push_back(rep.file);
+    if (rep.policy == "explore" || rep.policy == "continued_training")
+      explore_files.push_back(rep.file + "` (" + rep.policy + ")");
     rows[{env, direction, method}].push_back(rep);
     configs[rep.file] = r.get_attr_string("/", "config");
   }
@@ -145,9 +146,11 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
         "interval of that mean (Student t), and `seeds` gives their number. Paper values: SPEC §7.\n\n";
   if (!explore_files.empty()) {
     md << "**Not the SPEC §5 protocol:** " << explore_files.size()
-       << " evaluation file(s) sampled the policy or added action noise (`eval.explore: true`):";
-    for (const auto& f : explore_files) md << " `" << f << "`";
-    md << ".\n\n";
+       << " evaluation file(s) did not act deterministically with the trained networks:";
+    for (std::size_t i = 0; i < explore_files.size(); ++i) md << (i ? ", `" : " `") << explore_files[i];
+    md << ". `explore` sampled the policy or added action noise (`eval.explore: true`); "
+          "`continued_training` is the authors' test, which keeps training during it "
+          "(`eval.continue_training: true`).\n\n";
   }
   md << "| env | test | t_air (s) | t_under (s) | success (%) | paper t_air | paper t_under | paper success | Δ success | seeds | trials |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
