@@ -271,6 +271,12 @@ TEST(CliEval, ContinueTrainingUpdatesInNineOfTenTrialsAndIsReproducible) {
   fs::copy_file(a, rep / "eval" / "env1_air_water_sac_s0.h5");
   ASSERT_EQ(run("report " + rep.string()).rc, 0);
   EXPECT_NE(slurp(rep / "table2.md").find("`env1_air_water_sac_s0.h5` (continued_training)."), std::string::npos);
+  // A whole run directory of them is counted per kind instead of listed.
+  for (int k = 1; k <= 4; ++k) fs::copy_file(a, rep / "eval" / ("env1_air_water_sac_s" + std::to_string(k) + ".h5"));
+  ASSERT_EQ(run("report " + rep.string()).rc, 0);
+  const std::string md = slurp(rep / "table2.md");
+  EXPECT_NE(md.find("trained networks: 5 continued_training (the `policy` column"), std::string::npos) << md;
+  EXPECT_EQ(md.find("`env1_air_water_sac_s0.h5` (continued_training)"), std::string::npos) << md;
 }
 
 TEST(CliEval, DdpgExploreAtZeroSigmaIsTheDeterministicActorAndLeeRefusesExplore) {

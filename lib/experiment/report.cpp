@@ -112,6 +112,7 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
   std::sort(files.begin(), files.end());
   std::map<std::string, std::string> configs;  // file -> config
   std::vector<std::string> explore_files;
+  std::map<std::string, int> policy_counts;  // of the files in explore_files
   for (const auto& f : files) {
     io::H5Reader r(f);
     if (!r.has_attr("/", "kind") || r.get_attr_string("/", "kind") != "eval") continue;
@@ -133,7 +134,10 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     rep.complete = r.get_attr_int("/", "complete") == 1;
     rep.policy = r.has_attr("/", "policy") ? r.get_attr_string("/", "policy") : method == "LEE" ? "lee" : "deterministic";
     if (rep.policy == "explore" || rep.policy == "continued_training")
+    {
       explore_files.push_back(rep.file + "` (" + rep.policy + ")");
+      ++policy_counts[rep.policy];
+    }
     rows[{env, direction, method}].push_back(rep);
     configs[rep.file] = r.get_attr_string("/", "config");
   }
@@ -147,7 +151,16 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
   if (!explore_files.empty()) {
     md << "**Not the SPEC §5 protocol:** " << explore_files.size()
        << " evaluation file(s) did not act deterministically with the trained networks:";
-    for (std::size_t i = 0; i < explore_files.size(); ++i) md << (i ? ", `" : " `") << explore_files[i];
+    if (explore_files.size() <= 4) {
+      for (std::size_t i = 0; i < explore_files.size(); ++i) md << (i ? ", `" : " `") << explore_files[i];
+    } else {  // a whole run directory: counts, and the per-file policy is in table2_seeds.csv
+      bool first = true;
+      for (const auto& [kind, n] : policy_counts) {
+        md << (first ? " " : ", ") << n << " " << kind;
+        first = false;
+      }
+      md << " (the `policy` column of `table2_seeds.csv` names each file's)";
+    }
     md << ". `explore` sampled the policy or added action noise (`eval.explore: true`); "
           "`continued_training` is the authors' test, which keeps training during it "
           "(`eval.continue_training: true`).\n\n";
