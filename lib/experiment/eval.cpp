@@ -177,7 +177,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     throw std::invalid_argument("run_eval: policy_kind must be deterministic, explore or continued_training, not '" +
                                 opt.policy_kind + "'");
   if (!lee && opt.policy_kind != "deterministic" && !opt.begin_trial)
-    throw std::invalid_argument("run_eval: an " + opt.policy_kind + " policy needs begin_trial to seed its noise per trial");
+    throw std::invalid_argument("run_eval: policy_kind " + opt.policy_kind + " needs begin_trial to seed its noise per trial");
   if (!lee && (opt.policy_kind == "continued_training") != static_cast<bool>(opt.on_transition))
     throw std::invalid_argument("run_eval: on_transition is given exactly when policy_kind is continued_training");
 
