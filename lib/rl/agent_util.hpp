@@ -97,6 +97,14 @@ void read_params(ByteReader& r, const std::string& name, Mlp<T>& net) {
   r.get_array(net.params(), net.num_params(), (name + " parameters").c_str());
 }
 
+// `trained` as the agent type A (load_networks_from), or std::invalid_argument naming `method`.
+template <class A, class Agent>
+const A& as_method(const Agent& trained, const char* method) {
+  const auto* t = dynamic_cast<const A*>(&trained);
+  if (!t) throw std::invalid_argument(std::string("load_networks_from: the trained agent is not a ") + method + " agent");
+  return *t;
+}
+
 // dst's parameters := src's (the networks' shapes must match: std::invalid_argument otherwise).
 template <class T>
 void copy_params(Mlp<T>& dst, const Mlp<T>& src, const char* name) {

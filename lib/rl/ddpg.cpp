@@ -215,10 +215,8 @@ void Ddpg::load(ByteReader& r) {
 }
 
 void Ddpg::load_networks_from(const Agent& trained) {
-  const auto* t = dynamic_cast<const Ddpg*>(&trained);
-  if (!t) throw std::invalid_argument("load_networks_from: the trained agent is not a DDPG agent");
   auto& n = *nets_;
-  const auto& src = *t->nets_;
+  const auto& src = *as_method<Ddpg>(trained, "DDPG").nets_;
   // The authors' DDPG saves its target networks and loads them into both.
   copy_params(n.actor, src.actor_target, "actor");
   copy_params(n.actor_target, src.actor_target, "actor");

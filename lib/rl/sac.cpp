@@ -347,10 +347,8 @@ void Sac::load(ByteReader& r) {
 }
 
 void Sac::load_networks_from(const Agent& trained) {
-  const auto* t = dynamic_cast<const Sac*>(&trained);
-  if (!t) throw std::invalid_argument("load_networks_from: the trained agent is not a SAC agent");
   auto& n = *nets_;
-  const auto& src = *t->nets_;
+  const auto& src = *as_method<Sac>(trained, "SAC").nets_;
   copy_params(n.actor, src.actor, "actor");
   copy_params(n.q1, src.q1, "critic 1");
   copy_params(n.q2, src.q2, "critic 2");

@@ -242,10 +242,8 @@ void Td3::load(ByteReader& r) {
 }
 
 void Td3::load_networks_from(const Agent& trained) {
-  const auto* t = dynamic_cast<const Td3*>(&trained);
-  if (!t) throw std::invalid_argument("load_networks_from: the trained agent is not a TD3 agent");
   auto& n = *nets_;
-  const auto& src = *t->nets_;
+  const auto& src = *as_method<Td3>(trained, "TD3").nets_;
   // As the authors' DDPG (TD3 is not in the paper): the target networks into both.
   copy_params(n.actor, src.actor_target, "actor");
   copy_params(n.actor_target, src.actor_target, "actor");
