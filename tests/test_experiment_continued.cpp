@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <random>
 #include <vector>
@@ -140,7 +141,7 @@ TEST(ContinuedTraining, DeterministicEveryTenthTrialAndOneUpdatePerStepElsewhere
   };
   auto run = [&](const std::string& out) {
     ContinuedTrainingTest ct(cfg, *trained, 77);
-    EXPECT_DOUBLE_EQ(ct.agent().alpha(), ContinuedTrainingTest::kRestartAlpha);
+    EXPECT_DOUBLE_EQ(ct.agent().alpha(), 1.0);  // eval.restart_alpha's default, the authors'
     EvalOptions opt;
     opt.trials = trials;
     opt.seed = 500;
@@ -168,7 +169,7 @@ TEST(ContinuedTraining, DeterministicEveryTenthTrialAndOneUpdatePerStepElsewhere
     EXPECT_EQ(f.read_i64("/eval/updates"), a.updates);
     const std::vector<double> alpha = f.read_f64("/eval/alpha");
     ASSERT_EQ(alpha.size(), static_cast<std::size_t>(trials));
-    EXPECT_DOUBLE_EQ(alpha[0], ContinuedTrainingTest::kRestartAlpha);
+    EXPECT_DOUBLE_EQ(alpha[0], 1.0);
     EXPECT_LT(alpha.back(), alpha[0]);
   }
 
@@ -220,6 +221,21 @@ TEST(ContinuedTraining, DeterministicEveryTenthTrialAndOneUpdatePerStepElsewhere
     EXPECT_EQ(a.trials[i].t_under, b.trials[i].t_under);
   }
   EXPECT_EQ(a.actor, b.actor);
+}
+
+TEST(ContinuedTraining, RestartAlphaSetsOrKeepsTheTemperature) {
+  ExperimentConfig cfg = small_sac_config();
+  auto trained = rl::make_agent(Method::sac, cfg.agent, kObsDim, kActDim, 5);
+  train_a_little(*trained, 100, 11);
+  ASSERT_GT(std::abs(trained->alpha() - cfg.agent.init_alpha), 1e-3);  // 60 updates moved it
+  cfg.eval.restart_alpha = 0.3;
+  EXPECT_NEAR(ContinuedTrainingTest(cfg, *trained, 1).agent().alpha(), 0.3, 1e-6);
+  cfg.eval.restart_alpha = 0;  // keep the checkpoint's
+  EXPECT_NEAR(ContinuedTrainingTest(cfg, *trained, 1).agent().alpha(), trained->alpha(), 1e-6 * trained->alpha());
+  // DDPG has no temperature: the key changes nothing and is accepted.
+  cfg.method = Method::ddpg;
+  auto ddpg = rl::make_agent(Method::ddpg, cfg.agent, kObsDim, kActDim, 5);
+  EXPECT_EQ(ContinuedTrainingTest(cfg, *ddpg, 1).agent().alpha(), 0.0);
 }
 
 TEST(ContinuedTraining, ConfigRefusesLeeAndExploreWithIt) {

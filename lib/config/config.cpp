@@ -490,6 +490,7 @@ void fields(V& v, EvalParams& p) {
   v("explore", p.explore);
   v("noise_sigma", p.noise_sigma, Range{0, 10});
   v("continue_training", p.continue_training);
+  v("restart_alpha", p.restart_alpha, Range{0, 1e3});
 }
 // Top level, except `scenario`, which is handled separately (name or mapping with overrides).
 template <class V>

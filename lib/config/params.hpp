@@ -228,6 +228,9 @@ struct EvalParams {
   // 0, 10, 20, ... act deterministically; the others act as in training (as `explore`), are
   // stored, and update the networks once per step once the fresh buffer passes the warmup.
   bool continue_training = false;
+  // SAC's temperature when continue_training restarts the learner: the authors' 1 (their
+  // log_alpha starts at 0), or 0 to keep the checkpoint's.
+  double restart_alpha = 1.0;
 };
 
 struct ExperimentConfig {

@@ -8,9 +8,9 @@ namespace {
 // Rng::derive stream of the restarted agent (initial weights, then replay sampling).
 constexpr std::uint64_t kRestartStream = 301;
 
-AgentParams restart_params(const ExperimentConfig& cfg) {
+AgentParams restart_params(const ExperimentConfig& cfg, const rl::Agent& trained) {
   AgentParams p = cfg.agent;
-  p.init_alpha = ContinuedTrainingTest::kRestartAlpha;
+  if (cfg.method == Method::sac) p.init_alpha = cfg.eval.restart_alpha > 0 ? cfg.eval.restart_alpha : trained.alpha();
   return p;
 }
 }  // namespace
@@ -19,7 +19,7 @@ ContinuedTrainingTest::ContinuedTrainingTest(const ExperimentConfig& cfg, const 
     : warmup_(cfg.agent.warmup),
       arrival_repeats_(cfg.agent.arrival_repeats),
       noise_sigma_(cfg.eval.noise_sigma),
-      agent_(rl::make_agent(cfg.method, restart_params(cfg), kObsDim, kActDim, Rng::derive(seed, kRestartStream))) {
+      agent_(rl::make_agent(cfg.method, restart_params(cfg, trained), kObsDim, kActDim, Rng::derive(seed, kRestartStream))) {
   agent_->load_networks_from(trained);
 }
 

@@ -2,7 +2,8 @@
 // (sac_air3D_tanh_3layers.py, ddpg_air3D_tanh_3layers.py) test a saved agent by restarting
 // their training loop from it with testing:=true, and is_training stays True:
 // - load_models keeps only the networks. The replay buffer, the Adam states and, for SAC, log α
-//   start anew; their log α starts at 0, so α restarts at 1 (training ends near 0.01-0.05).
+//   start anew; their log α starts at 0, so α restarts at 1 (training ends near 0.01-0.05;
+//   eval.restart_alpha changes it).
 // - Test episode ep (counted on from the loaded episode, 960 or 1000, a multiple of 10) acts
 //   deterministically when ep % 10 == 0, and is then stored only while the buffer holds no
 //   more than the warmup, and never updates.
@@ -23,13 +24,12 @@ namespace huauv {
 
 class ContinuedTrainingTest {
  public:
-  // SAC's temperature after the restart: the authors' log_alpha = torch.zeros(1).
-  static constexpr double kRestartAlpha = 1.0;
   // Their `ep % 10 == 0` episodes act deterministically.
   static constexpr int kDeterministicEvery = 10;
 
   // A fresh agent of cfg.method (seeded from `seed`) holding `trained`'s networks
-  // (rl::Agent::load_networks_from).
+  // (rl::Agent::load_networks_from). SAC's α starts at cfg.eval.restart_alpha (default 1, the
+  // authors'), or at the checkpoint's when that is 0.
   ContinuedTrainingTest(const ExperimentConfig& cfg, const rl::Agent& trained, std::uint64_t seed);
 
   // Sets opt's policy_kind, begin_trial, on_transition and learner_state; `policy()` is the policy to pass
