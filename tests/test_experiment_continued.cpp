@@ -201,10 +201,14 @@ TEST(ContinuedTraining, DeterministicEveryTenthTrialAndOneUpdatePerStepElsewhere
     const int extra = a.trials[i].success ? cfg.agent.arrival_repeats - 1 : 0;
     if (i % 10 == 0) {
       EXPECT_EQ(du, 0) << "trial " << i;
-      if (prev_s > warmup) EXPECT_EQ(ds, 0) << "trial " << i;
+      if (prev_s > warmup) {
+        EXPECT_EQ(ds, 0) << "trial " << i;
+      }
     } else {
       EXPECT_EQ(ds, steps + extra) << "trial " << i;
-      if (prev_s > warmup) EXPECT_EQ(du, steps) << "trial " << i;
+      if (prev_s > warmup) {
+        EXPECT_EQ(du, steps) << "trial " << i;
+      }
       EXPECT_LE(du, steps);
     }
     prev_u = a.updates[i];

@@ -50,9 +50,8 @@ void ContinuedTrainingTest::on_transition(const Observation& s, const Eigen::Vec
   // buffer is still filling.
   if (explores || agent_->buffer_size() <= static_cast<std::size_t>(warmup_)) {
     const float af[kActDim] = {static_cast<float>(a.x()), static_cast<float>(a.y()), static_cast<float>(a.z())};
-    const int pushes = r.arrived ? arrival_repeats_ : 1;
-    for (int k = 0; k < pushes; ++k) agent_->store(s.data(), af, static_cast<float>(r.reward), s2.data(), r.collision);
-    stored_ += pushes;
+    stored_ += rl::store_transition(*agent_, arrival_repeats_, s.data(), af, static_cast<float>(r.reward), s2.data(),
+                                    r.arrived, r.collision);
   }
   if (explores && agent_->update().updated) ++updates_;
 }

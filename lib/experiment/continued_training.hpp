@@ -31,9 +31,12 @@ class ContinuedTrainingTest {
   // (rl::Agent::load_networks_from). SAC's α starts at cfg.eval.restart_alpha (default 1, the
   // authors'), or at the checkpoint's when that is 0.
   ContinuedTrainingTest(const ExperimentConfig& cfg, const rl::Agent& trained, std::uint64_t seed);
+  // attach() and policy() hand out callbacks that point at this object.
+  ContinuedTrainingTest(const ContinuedTrainingTest&) = delete;
+  ContinuedTrainingTest& operator=(const ContinuedTrainingTest&) = delete;
 
-  // Sets opt's policy_kind, begin_trial, on_transition and learner_state; `policy()` is the policy to pass
-  // to run_eval with it. Trials must run in order, once each (run_eval does).
+  // Sets opt's policy_kind, begin_trial, on_transition and learner_state; `policy()` is the
+  // policy to pass to run_eval with it. Trials must run in order, once each (run_eval does).
   void attach(EvalOptions& opt);
   Policy policy();
 

@@ -216,8 +216,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     StepObserver obs;
     if (traj_t)
       obs = [&](const NavEnv& e, int step, const Eigen::Vector3d& a, double rew) { write_step(*traj_t, i, step, e, a, rew, lee); };
-    const TrialResult r = run_trial(env, start, cfg.scenario.start_yaw, target, seed, policy, obs,
-                                    lee ? TransitionHook{} : opt.on_transition);
+    const TrialResult r = run_trial(env, start, cfg.scenario.start_yaw, target, seed, policy, obs, opt.on_transition);
     results.push_back(r);
     if (trials_t) {
       io::Table& t = *trials_t;

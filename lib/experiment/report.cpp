@@ -111,8 +111,7 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     if (e.path().extension() == ".h5") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   std::map<std::string, std::string> configs;  // file -> config
-  std::vector<std::string> explore_files;
-  std::map<std::string, int> policy_counts;  // of the files in explore_files
+  std::vector<std::pair<std::string, std::string>> non_spec;  // (file, policy) outside SPEC §5
   for (const auto& f : files) {
     io::H5Reader r(f);
     if (!r.has_attr("/", "kind") || r.get_attr_string("/", "kind") != "eval") continue;
@@ -133,11 +132,7 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     rep.trials = static_cast<int>(su.size());
     rep.complete = r.get_attr_int("/", "complete") == 1;
     rep.policy = r.has_attr("/", "policy") ? r.get_attr_string("/", "policy") : method == "LEE" ? "lee" : "deterministic";
-    if (rep.policy == "explore" || rep.policy == "continued_training")
-    {
-      explore_files.push_back(rep.file + "` (" + rep.policy + ")");
-      ++policy_counts[rep.policy];
-    }
+    if (rep.policy != "deterministic" && rep.policy != "lee") non_spec.emplace_back(rep.file, rep.policy);
     rows[{env, direction, method}].push_back(rep);
     configs[rep.file] = r.get_attr_string("/", "config");
   }
@@ -148,16 +143,19 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
   md << "Mean ± std over the trials of each evaluation (failed trials included), success in %. "
         "With several training seeds, each cell is the mean over seeds ± the 95 % confidence "
         "interval of that mean (Student t), and `seeds` gives their number. Paper values: SPEC §7.\n\n";
-  if (!explore_files.empty()) {
-    md << "**Not the SPEC §5 protocol:** " << explore_files.size()
+  if (!non_spec.empty()) {
+    md << "**Not the SPEC §5 protocol:** " << non_spec.size()
        << " evaluation file(s) did not act deterministically with the trained networks:";
-    if (explore_files.size() <= 4) {
-      for (std::size_t i = 0; i < explore_files.size(); ++i) md << (i ? ", `" : " `") << explore_files[i];
+    if (non_spec.size() <= 4) {
+      for (std::size_t i = 0; i < non_spec.size(); ++i)
+        md << (i ? ", `" : " `") << non_spec[i].first << "` (" << non_spec[i].second << ")";
     } else {  // a whole run directory: counts, and the per-file policy is in table2_seeds.csv
-      bool first = true;
-      for (const auto& [kind, n] : policy_counts) {
-        md << (first ? " " : ", ") << n << " " << kind;
-        first = false;
+      std::map<std::string, int> counts;
+      for (const auto& f : non_spec) ++counts[f.second];
+      const char* sep = " ";
+      for (const auto& [kind, n] : counts) {
+        md << sep << n << " " << kind;
+        sep = ", ";
       }
       md << " (the `policy` column of `table2_seeds.csv` names each file's)";
     }

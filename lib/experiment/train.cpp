@@ -264,10 +264,8 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
         step_table->end_row();
       }
       if (!is_eval) {
-        // Arrival transitions are pushed arrival_repeats times (the authors' code: 3).
-        const int pushes = sr.arrived ? cfg.agent.arrival_repeats : 1;
-        for (int k = 0; k < pushes; ++k)
-          agent->store(obs.data(), action_f, static_cast<float>(sr.reward), env.observation().data(), sr.collision);
+        rl::store_transition(*agent, cfg.agent.arrival_repeats, obs.data(), action_f, static_cast<float>(sr.reward),
+                             env.observation().data(), sr.arrived, sr.collision);
         ++loop.env_steps;
         loop.update_credit += cfg.agent.updates_per_step;
         while (loop.update_credit >= 1.0) {

@@ -9,6 +9,13 @@
 
 namespace huauv::rl {
 
+int store_transition(Agent& agent, int arrival_repeats, const float* s, const float* a, float r, const float* s2,
+                     bool arrived, bool terminal) {
+  const int pushes = arrived ? arrival_repeats : 1;
+  for (int k = 0; k < pushes; ++k) agent.store(s, a, r, s2, terminal);
+  return pushes;
+}
+
 std::unique_ptr<Agent> make_agent(Method m, const AgentParams& p, int obs_dim, int act_dim,
                                   std::uint64_t seed) {
   switch (m) {

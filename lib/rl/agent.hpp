@@ -50,6 +50,11 @@ class Agent {
   virtual double alpha() const { return 0.0; }
 };
 
+// Stores one env transition the way the training loop does: an arrival is pushed
+// arrival_repeats times (the authors' code: 3), anything else once. Returns the pushes.
+int store_transition(Agent& agent, int arrival_repeats, const float* s, const float* a, float r, const float* s2,
+                     bool arrived, bool terminal);
+
 // Method::ddpg, sac or td3 (std::invalid_argument otherwise, or for bad params).
 std::unique_ptr<Agent> make_agent(Method m, const AgentParams& p, int obs_dim, int act_dim,
                                   std::uint64_t seed);

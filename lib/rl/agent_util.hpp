@@ -98,8 +98,8 @@ void read_params(ByteReader& r, const std::string& name, Mlp<T>& net) {
 }
 
 // `trained` as the agent type A (load_networks_from), or std::invalid_argument naming `method`.
-template <class A, class Agent>
-const A& as_method(const Agent& trained, const char* method) {
+template <class A, class Base>
+const A& as_method(const Base& trained, const char* method) {
   const auto* t = dynamic_cast<const A*>(&trained);
   if (!t) throw std::invalid_argument(std::string("load_networks_from: the trained agent is not a ") + method + " agent");
   return *t;
