@@ -33,3 +33,8 @@ add_test(NAME eval_kept_checkpoints_quick
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_kept_quick.sh ${CMAKE_BINARY_DIR}/eval_kept_quick)
 set_tests_properties(eval_kept_checkpoints_quick PROPERTIES TIMEOUT 300
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+
+# scripts/training_segments.py against segment counts worked out by hand.
+add_test(NAME training_segments_check
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/training_segments_check.py)
+set_tests_properties(training_segments_check PROPERTIES TIMEOUT 60)
