@@ -80,12 +80,14 @@ def main():
         keep = {"train": c["eval"] == 0, "eval": c["eval"] == 1, "all": np.ones_like(c["eval"], bool)}[a.episodes]
         name = os.path.basename(os.path.dirname(os.path.abspath(path))) + (" (teleport)" if teleport else "")
         last = int(c["episode"].max()) + 1 if len(c["episode"]) else 0
-        blocks = list(range(0, last, a.block))
-        for lo in blocks + ([None] if len(blocks) > 1 else []):
-            m = keep & ((c["episode"] >= lo) & (c["episode"] < lo + a.block) if lo is not None else True)
-            started, arrived, ended = segment_counts(c["episode"][m], c["arrivals"][m], c["collision"][m],
+        ep = c["episode"]
+        rows = [(f"{lo}–{min(lo + a.block, last) - 1}", keep & (ep >= lo) & (ep < lo + a.block))
+                for lo in range(0, last, a.block)]
+        if len(rows) > 1:
+            rows.append((f"all {int(keep.sum())}", keep))
+        for span, m in rows:
+            started, arrived, ended = segment_counts(ep[m], c["arrivals"][m], c["collision"][m],
                                                      c["collision_cause"][m], teleport)
-            span = f"{lo}–{min(lo + a.block, last) - 1}" if lo is not None else f"all {int(m.sum())}"
             for kind in KINDS:
                 if started[kind] == 0:
                     continue
