@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
@@ -272,4 +274,58 @@ TEST(NavEnv, ActionLatencyMustBeWholeControlStepsBelowTheStep) {
       EXPECT_NE(std::string(e.what()).find("action_latency"), std::string::npos) << e.what();
     }
   }
+}
+
+namespace {
+// Flies the env-2 water -> air test start and its mirror image (y -> -y) with mirrored actions
+// (delta yaw negated) and returns the largest mirror error of position (m) and observation.
+struct MirrorError {
+  double position = 0.0, yaw = 0.0, observation = 0.0;
+  int steps = 0;
+};
+MirrorError fly_mirrored(const std::string& extra) {
+  const ExperimentConfig cfg = parse_config("scenario: env2\nmethod: lee\nwind: {enabled: false}\n" + extra, "t.yaml");
+  NavEnv a(cfg), b(cfg);
+  a.reset({3.6, -2.4, -1.0}, 0.0, {0, 0, 2.5}, 7);
+  b.reset({3.6, 2.4, -1.0}, 0.0, {0, 0, 2.5}, 7);
+  MirrorError e;
+  for (int k = 0; k < 150; ++k) {
+    const Eigen::Vector3d u(std::sin(0.31 * k), 0.8 * std::cos(0.17 * k) + 0.3, 0.9 * std::sin(0.05 * k + 1.0));
+    const StepResult ra = a.step(u), rb = b.step(Eigen::Vector3d(u.x(), u.y(), -u.z()));
+    const Vector3& pa = a.vehicle().position;
+    const Vector3& pb = b.vehicle().position;
+    e.position = std::max(e.position, (pa - Vector3(pb.x(), -pb.y(), pb.z())).norm());
+    e.yaw = std::max(e.yaw, std::fabs(a.vehicle().yaw() + b.vehicle().yaw()));
+    const Observation& oa = a.observation();
+    const Observation& ob = b.observation();
+    for (int i = 0; i < 20; ++i) e.observation = std::max(e.observation, double(std::fabs(oa[i] - ob[19 - i])));
+    e.observation = std::max(e.observation, double(std::fabs(oa[23] + ob[23])));
+    e.steps = k + 1;
+    if (ra.done() != rb.done()) {
+      e.observation = 1e9;  // one ended, its mirror image did not
+      break;
+    }
+    if (ra.done()) break;
+  }
+  return e;
+}
+}  // namespace
+
+// The tank, the risers, the start pose, the rotor layout, the sensor fan, the Lee controller and
+// the medium model are symmetric under y -> -y, except two terms of the original vehicle: RotorS's
+// rotor rolling moment, which has no spin sign, and the off-diagonal added mass (SPEC §2). Without
+// them a mirrored flight is the mirror image to rounding (results/sensitivity.md, "Mirror test").
+TEST(NavEnv, MirrorImageFlightIsMirroredExceptTheChiralTerms) {
+  const MirrorError sym = fly_mirrored(
+      "vehicle: {rolling_moment_coefficient: 0.0}\n"
+      "medium: {added_mass_rotational: [0.0156, 0, 0, 0, 0.03, 0, 0, 0, 0.0166]}\n");
+  EXPECT_GT(sym.steps, 50);  // the flight crosses the surface (about step 25) before it ends
+  EXPECT_LT(sym.position, 1e-9);
+  EXPECT_LT(sym.yaw, 1e-9);
+  EXPECT_LT(sym.observation, 1e-5);  // float observations
+  // The default (original) vehicle is slightly chiral: a few cm over a 17 s flight, far below
+  // the 0.6 m collision range.
+  const MirrorError def = fly_mirrored("");
+  EXPECT_GT(def.position, 1e-3);
+  EXPECT_LT(def.position, 0.1);
 }
