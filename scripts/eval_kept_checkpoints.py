@@ -11,6 +11,11 @@ writes, into --out (default TRAIN_DIR/kept_eval):
   kept_checkpoints.csv              episode, direction, success %, t_air and t_under mean and std
   kept_checkpoints.png / .pdf       success % against the training episode
 
+With --mirror it evaluates the mirror image of the two tests instead (y -> -y of start and
+target; the tank, risers, start pose and vehicle are symmetric under it, see
+results/sensitivity.md, "Mirror test"), into epNNNNN_<direction>_mirror.h5,
+kept_checkpoints_mirror.csv and kept_checkpoints_mirror.png / .pdf.
+
 Resumable: an eval file that is complete with the requested trials is not run again.
 Example:
   scripts/eval_kept_checkpoints.py out/kept/sac_env1_s0 --paper 72 75
@@ -49,6 +54,7 @@ def main():
     ap.add_argument("--config", help="config to evaluate with (default TRAIN_DIR/config.yaml)")
     ap.add_argument("--paper", type=float, nargs=2, metavar=("A2W", "W2A"),
                     help="the paper's success %% for air->water and water->air, drawn as lines")
+    ap.add_argument("--mirror", action="store_true", help="evaluate the tests reflected in y (y -> -y)")
     ap.add_argument("--bin", default=os.environ.get("HUAUV_BIN", os.path.join(ROOT, "build", "apps", "huauv")))
     a = ap.parse_args()
 
@@ -62,7 +68,10 @@ def main():
     with open(config) as f:
         scen = yaml.safe_load(f)["scenario"]
     start, target = scen["start"], scen["target"]
+    if a.mirror:
+        start, target = ([p[0], 0.0 - p[1], p[2]] for p in (start, target))
     pairs = [(start, target), (target, start)]
+    suffix = "_mirror" if a.mirror else ""
     out = a.out or os.path.join(a.train_dir, "kept_eval")
     os.makedirs(out, exist_ok=True)
 
@@ -72,7 +81,7 @@ def main():
         episode = int(name[2:-4])
         for s, t in pairs:
             d = direction_name(s)
-            h5 = os.path.join(out, f"ep{episode:05d}_{d}.h5")
+            h5 = os.path.join(out, f"ep{episode:05d}_{d}{suffix}.h5")
             if not complete(h5, a.trials):
                 cmd = [a.bin, "eval", config, "--checkpoint", os.path.join(ckpt_dir, name), "--trials", str(a.trials),
                        "--seed", str(a.seed), "--start", ",".join(map(str, s)), "--target", ",".join(map(str, t)),
@@ -88,7 +97,7 @@ def main():
                                  t_air_mean=ta.mean(), t_air_std=ta.std(), t_under_mean=tu.mean(), t_under_std=tu.std()))
             print(f"ep {episode:5d} {d:9s} success {rows[-1]['success_pct']:5.1f} %", flush=True)
 
-    csv_path = os.path.join(out, "kept_checkpoints.csv")
+    csv_path = os.path.join(out, f"kept_checkpoints{suffix}.csv")
     with open(csv_path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
@@ -109,13 +118,14 @@ def main():
     ax.set_xlabel("training episode of the checkpoint")
     ax.set_ylabel(f"success over {a.trials} trials (%)")
     ax.set_ylim(-3, 103)
-    ax.set_title(f"{os.path.basename(os.path.normpath(a.train_dir))}: Table II test along training", fontsize=10)
+    what = "mirror-image Table II test (y \u2192 \u2212y)" if a.mirror else "Table II test"
+    ax.set_title(f"{os.path.basename(os.path.normpath(a.train_dir))}: {what} along training", fontsize=10)
     ax.legend(fontsize=8, loc="best")
     ax.grid(alpha=0.3)
     fig.tight_layout()
     for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out, f"kept_checkpoints.{ext}"), dpi=150)
-    print(f"wrote {csv_path} and kept_checkpoints.png/.pdf ({ran} evaluations run, {len(rows) - ran} reused)")
+        fig.savefig(os.path.join(out, f"kept_checkpoints{suffix}.{ext}"), dpi=150)
+    print(f"wrote {csv_path} and kept_checkpoints{suffix}.png/.pdf ({ran} evaluations run, {len(rows) - ran} reused)")
 
 
 if __name__ == "__main__":

@@ -39,6 +39,26 @@ cmp -s "$CSV" "$OUT/first.csv" || { echo "rerun changed the CSV"; exit 1; }
 # More trials than a file holds: that file is evaluated again.
 /usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 4 > "$OUT/more.txt"
 grep -q "(6 evaluations run, 0 reused)" "$OUT/more.txt" || { echo "--trials 4"; cat "$OUT/more.txt"; exit 1; }
+# --mirror: the reflected tests (y -> -y) into their own files and CSV; episode 2, water -> air
+# equals a direct evaluation from (2, -3, -1), and the unreflected CSV is left as it was.
+cp "$CSV" "$OUT/before_mirror.csv"
+/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 4 --mirror > "$OUT/mirror.txt"
+grep -q "(6 evaluations run, 0 reused)" "$OUT/mirror.txt" || { echo "--mirror"; cat "$OUT/mirror.txt"; exit 1; }
+MCSV="$OUT/run/kept_eval/kept_checkpoints_mirror.csv"
+[ "$(tail -n +2 "$MCSV" | wc -l)" = 6 ] && [ -s "$OUT/run/kept_eval/kept_checkpoints_mirror.png" ] || { echo "mirror outputs"; exit 1; }
+cmp -s "$CSV" "$OUT/before_mirror.csv" || { echo "--mirror changed the unreflected CSV"; exit 1; }
+"$BIN" eval "$OUT/run/config.yaml" --checkpoint "$OUT/run/checkpoints/ep00002.bin" --start 2,-3,-1 --target 0,0,2.5 \
+  --trials 4 --seed 1000 --no-trajectories --out "$OUT/direct_mirror.h5" > "$OUT/direct_mirror.txt"
+/usr/bin/python3 - "$OUT/direct_mirror.h5" "$MCSV" <<'PY'
+import csv, sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+assert list(f.attrs["start"]) == [2.0, -3.0, -1.0], f.attrs["start"]
+g = f["eval"]
+row = [r for r in csv.DictReader(open(sys.argv[2])) if r["episode"] == "2" and r["direction"] == "water_air"][0]
+want = {"success_pct": np.mean(g["success"][:]) * 100, "t_air_mean": g["t_air"][:].mean(), "t_under_std": g["t_under"][:].std()}
+for k, v in want.items():
+    assert f"{v:.2f}" == row[k], (k, v, row[k])
+PY
 # A run without kept checkpoints is a clear error.
 set +e; /usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT" > "$OUT/err.txt" 2>&1; rc=$?; set -e
 [ "$rc" != 0 ] && grep -q "keep_checkpoints_every" "$OUT/err.txt" || { echo "missing checkpoints: rc=$rc"; cat "$OUT/err.txt"; exit 1; }
