@@ -278,7 +278,7 @@ TEST(NavEnv, ActionLatencyMustBeWholeControlStepsBelowTheStep) {
 
 namespace {
 // Flies the env-2 water -> air test start and its mirror image (y -> -y) with mirrored actions
-// (delta yaw negated) and returns the largest mirror error of position (m) and observation.
+// (delta yaw negated) and returns the largest mirror error of position (m), yaw and observation.
 struct MirrorError {
   double position = 0.0, yaw = 0.0, observation = 0.0;
   int steps = 0;
@@ -299,7 +299,9 @@ MirrorError fly_mirrored(const std::string& extra) {
     const Observation& oa = a.observation();
     const Observation& ob = b.observation();
     for (int i = 0; i < 20; ++i) e.observation = std::max(e.observation, double(std::fabs(oa[i] - ob[19 - i])));
-    e.observation = std::max(e.observation, double(std::fabs(oa[23] + ob[23])));
+    // Previous action (delta yaw negated), heading error negated; elevation and distance equal.
+    for (int i : {20, 21, 24, 25}) e.observation = std::max(e.observation, double(std::fabs(oa[i] - ob[i])));
+    for (int i : {22, 23}) e.observation = std::max(e.observation, double(std::fabs(oa[i] + ob[i])));
     e.steps = k + 1;
     if (ra.done() != rb.done()) {
       e.observation = 1e9;  // one ended, its mirror image did not
