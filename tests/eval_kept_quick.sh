@@ -19,17 +19,23 @@ YAML
 CSV="$OUT/run/kept_eval/kept_checkpoints.csv"
 [ "$(tail -n +2 "$CSV" | wc -l)" = 6 ] || { echo "expected 6 rows"; cat "$CSV"; exit 1; }
 [ -s "$OUT/run/kept_eval/kept_checkpoints.png" ] && [ -s "$OUT/run/kept_eval/kept_checkpoints.pdf" ] || { echo "no figure"; exit 1; }
-# Episode 2, water -> air, evaluated directly: same success and times as its CSV row.
-"$BIN" eval "$OUT/run/config.yaml" --checkpoint "$OUT/run/checkpoints/ep00002.bin" --start 2,3,-1 --target 0,0,2.5 \
-  --trials 3 --seed 1000 --no-trajectories --out "$OUT/direct.h5" > "$OUT/direct.txt"
-/usr/bin/python3 - "$OUT/direct.h5" "$CSV" <<'PY'
+# Episode 2, water -> air from START, evaluated directly with TRIALS trials: same success and
+# times as its row in CSV.
+direct_equals_row() {  # START TRIALS CSV NAME
+  "$BIN" eval "$OUT/run/config.yaml" --checkpoint "$OUT/run/checkpoints/ep00002.bin" --start "$1" --target 0,0,2.5 \
+    --trials "$2" --seed 1000 --no-trajectories --out "$OUT/$4.h5" > "$OUT/$4.txt"
+  /usr/bin/python3 - "$OUT/$4.h5" "$3" "$1" <<'PY'
 import csv, sys, h5py, numpy as np
-g = h5py.File(sys.argv[1], "r")["eval"]
+f = h5py.File(sys.argv[1], "r")
+assert list(f.attrs["start"]) == [float(v) for v in sys.argv[3].split(",")], f.attrs["start"]
+g = f["eval"]
 row = [r for r in csv.DictReader(open(sys.argv[2])) if r["episode"] == "2" and r["direction"] == "water_air"][0]
 want = {"success_pct": np.mean(g["success"][:]) * 100, "t_air_mean": g["t_air"][:].mean(), "t_under_std": g["t_under"][:].std()}
 for k, v in want.items():
     assert f"{v:.2f}" == row[k], (k, v, row[k])
 PY
+}
+direct_equals_row 2,3,-1 3 "$CSV" direct
 grep -q "(6 evaluations run, 0 reused)" "$OUT/kept.txt" || { echo "first run"; cat "$OUT/kept.txt"; exit 1; }
 # Resumable: a rerun evaluates nothing again and writes the same CSV.
 cp "$CSV" "$OUT/first.csv"
@@ -47,18 +53,7 @@ grep -q "(6 evaluations run, 0 reused)" "$OUT/mirror.txt" || { echo "--mirror"; 
 MCSV="$OUT/run/kept_eval/kept_checkpoints_mirror.csv"
 [ "$(tail -n +2 "$MCSV" | wc -l)" = 6 ] && [ -s "$OUT/run/kept_eval/kept_checkpoints_mirror.png" ] || { echo "mirror outputs"; exit 1; }
 cmp -s "$CSV" "$OUT/before_mirror.csv" || { echo "--mirror changed the unreflected CSV"; exit 1; }
-"$BIN" eval "$OUT/run/config.yaml" --checkpoint "$OUT/run/checkpoints/ep00002.bin" --start 2,-3,-1 --target 0,0,2.5 \
-  --trials 4 --seed 1000 --no-trajectories --out "$OUT/direct_mirror.h5" > "$OUT/direct_mirror.txt"
-/usr/bin/python3 - "$OUT/direct_mirror.h5" "$MCSV" <<'PY'
-import csv, sys, h5py, numpy as np
-f = h5py.File(sys.argv[1], "r")
-assert list(f.attrs["start"]) == [2.0, -3.0, -1.0], f.attrs["start"]
-g = f["eval"]
-row = [r for r in csv.DictReader(open(sys.argv[2])) if r["episode"] == "2" and r["direction"] == "water_air"][0]
-want = {"success_pct": np.mean(g["success"][:]) * 100, "t_air_mean": g["t_air"][:].mean(), "t_under_std": g["t_under"][:].std()}
-for k, v in want.items():
-    assert f"{v:.2f}" == row[k], (k, v, row[k])
-PY
+direct_equals_row 2,-3,-1 4 "$MCSV" direct_mirror
 # A run without kept checkpoints is a clear error.
 set +e; /usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT" > "$OUT/err.txt" 2>&1; rc=$?; set -e
 [ "$rc" != 0 ] && grep -q "keep_checkpoints_every" "$OUT/err.txt" || { echo "missing checkpoints: rc=$rc"; cat "$OUT/err.txt"; exit 1; }

@@ -10,8 +10,8 @@
 using namespace huauv;
 
 namespace {
-ExperimentConfig cfg_env(int env) {
-  return parse_config(env == 1 ? "scenario: env1\nmethod: lee\n" : "scenario: env2\nmethod: lee\n", "t.yaml");
+ExperimentConfig cfg_env(int env, const std::string& extra = "") {
+  return parse_config(std::string(env == 1 ? "scenario: env1\n" : "scenario: env2\n") + "method: lee\n" + extra, "t.yaml");
 }
 // Distance from (0,0) to the square wall |x|,|y| = 4.9 along a horizontal beam at angle a.
 double wall_distance(double a) {
@@ -282,9 +282,10 @@ namespace {
 struct MirrorError {
   double position = 0.0, yaw = 0.0, observation = 0.0;
   int steps = 0;
+  bool ended_together = true;
 };
 MirrorError fly_mirrored(const std::string& extra) {
-  const ExperimentConfig cfg = parse_config("scenario: env2\nmethod: lee\nwind: {enabled: false}\n" + extra, "t.yaml");
+  const ExperimentConfig cfg = cfg_env(2, "wind: {enabled: false}\n" + extra);
   NavEnv a(cfg), b(cfg);
   a.reset({3.6, -2.4, -1.0}, 0.0, {0, 0, 2.5}, 7);
   b.reset({3.6, 2.4, -1.0}, 0.0, {0, 0, 2.5}, 7);
@@ -303,11 +304,8 @@ MirrorError fly_mirrored(const std::string& extra) {
     for (int i : {20, 21, 24, 25}) e.observation = std::max(e.observation, double(std::fabs(oa[i] - ob[i])));
     for (int i : {22, 23}) e.observation = std::max(e.observation, double(std::fabs(oa[i] + ob[i])));
     e.steps = k + 1;
-    if (ra.done() != rb.done()) {
-      e.observation = 1e9;  // one ended, its mirror image did not
-      break;
-    }
-    if (ra.done()) break;
+    e.ended_together = ra.done() == rb.done();
+    if (ra.done() || rb.done()) break;
   }
   return e;
 }
@@ -325,6 +323,7 @@ TEST(NavEnv, MirrorImageFlightIsMirroredExceptTheChiralTerms) {
   EXPECT_LT(sym.position, 1e-9);
   EXPECT_LT(sym.yaw, 1e-9);
   EXPECT_LT(sym.observation, 1e-5);  // float observations
+  EXPECT_TRUE(sym.ended_together);
   // The default (original) vehicle is slightly chiral: a few cm over a 17 s flight, far below
   // the 0.6 m collision range.
   const MirrorError def = fly_mirrored("");
