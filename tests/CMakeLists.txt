@@ -38,3 +38,10 @@ set_tests_properties(eval_kept_checkpoints_quick PROPERTIES TIMEOUT 300
 add_test(NAME training_segments_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/training_segments_check.py)
 set_tests_properties(training_segments_check PROPERTIES TIMEOUT 60)
+
+# Bit-identity regression: dataset hashes of a fixed set of jobs against tests/golden/hashes.json
+# (update with `tests/golden/regress.py build/apps/huauv /tmp/g --update` when a change is meant
+# to alter results, and say so in the commit).
+add_test(NAME golden_bit_identity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/regress.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/golden)
+set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300)
