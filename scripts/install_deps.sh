@@ -6,7 +6,7 @@ PKGS=(
   g++ cmake make pkg-config git
   libeigen3-dev libode-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-h5py python3-numpy python3-yaml
+  python3 python3-matplotlib python3-h5py python3-numpy python3-yaml python3-scipy
 )
 missing=()
 for p in "${PKGS[@]}"; do
