@@ -45,3 +45,14 @@ set_tests_properties(training_segments_check PROPERTIES TIMEOUT 60)
 add_test(NAME golden_bit_identity
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/regress.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/golden)
 set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300)
+
+# lib/common/fewseed_stats against scipy.stats: a helper prints the C++ answers as JSON and
+# tests/fewseed_stats_check.py compares them; scripts/plot_seeds.py on a small generated CSV.
+add_executable(fewseed_stats_dump fewseed_stats_dump.cpp)
+target_link_libraries(fewseed_stats_dump PRIVATE huauv_common)
+add_test(NAME fewseed_stats_scipy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fewseed_stats_check.py $<TARGET_FILE:fewseed_stats_dump>)
+set_tests_properties(fewseed_stats_scipy PROPERTIES TIMEOUT 120)
+add_test(NAME plot_seeds_check
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_seeds_check.py ${CMAKE_BINARY_DIR}/plot_seeds_check)
+set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
