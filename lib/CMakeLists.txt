@@ -1,5 +1,6 @@
 # One static library per pipeline stage; dependencies point one way:
-# config <- sim <- control <- env <- rl <- experiment <- apps  (io is used by experiment only).
+# config <- sim <- control <- env <- rl <- experiment <- apps  (io is used by experiment only;
+# common, the RNG and the few-seed statistics of docs/statistics.md, sits below them all).
 function(huauv_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
