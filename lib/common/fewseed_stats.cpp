@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <iterator>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -218,6 +219,7 @@ std::string seed_count_note(std::size_t n) {
   // Coverage of the nominal 95 % percentile interval of the mean for normally distributed seeds,
   // simulated with 20000 data sets per n (docs/statistics.md).
   static constexpr int coverage[] = {0, 0, 50, 76, 80, 84, 86, 87, 88, 89};
+  static_assert(std::size(coverage) == kEnoughSeeds, "one coverage figure per flagged seed count");
   const std::string ns = std::to_string(n);
   switch (classify_seed_count(n)) {
     case SeedCount::kTooFew:
