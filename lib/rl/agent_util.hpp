@@ -11,7 +11,10 @@
 
 #include "common/rng.hpp"
 #include "config/params.hpp"
+#include "rl/adam.hpp"
 #include "rl/mlp.hpp"
+#include "rl/noise.hpp"
+#include "rl/replay.hpp"
 #include "rl/serialize.hpp"
 
 namespace huauv::rl {
@@ -95,6 +98,75 @@ template <class T>
 void read_params(ByteReader& r, const std::string& name, Mlp<T>& net) {
   r.expect_tag(name);
   r.get_array(net.params(), net.num_params(), (name + " parameters").c_str());
+}
+
+// ---- one field list for both directions --------------------------------------------------
+// Each agent lists its checkpoint payload once, in order, as
+//   template <class Self, class Ar> static void fields(Self& agent, Ar& ar);
+// and runs it with a SaveArchive (Self const: writes each field) or a LoadArchive (reads and
+// checks each field), so save and load cannot drift apart and a new field is one line.
+
+class SaveArchive {
+ public:
+  explicit SaveArchive(ByteWriter& w) : w_(w) {}
+  void header(int obs_dim, int act_dim, const std::vector<NetShape>& nets, int buffer_capacity) {
+    write_header(w_, obs_dim, act_dim, nets, buffer_capacity);
+  }
+  template <class T>
+  void net(const std::string& name, const Mlp<T>& n) { write_params(w_, name, n); }
+  template <class T>
+  void adam(const Adam<T>& opt, const char* /*name*/) { opt.save(w_); }
+  void replay(const ReplayBuffer& b) { b.save(w_); }
+  void noise(const ExplorationNoise& n) { n.save(w_); }
+  void rng(const Rng& r, const char* /*what*/) { write_rng(w_, r); }
+  template <class T>
+  void value(const T& v, const char* /*what*/) { w_.put<T>(v); }
+  // Count and elements; the count is fixed by the config (LoadArchive checks it).
+  template <class T>
+  void array(const std::vector<T>& v, const char* /*what*/) { w_.put_vector(v); }
+
+ private:
+  ByteWriter& w_;
+};
+
+class LoadArchive {
+ public:
+  explicit LoadArchive(ByteReader& r) : r_(r) {}
+  void header(int obs_dim, int act_dim, const std::vector<NetShape>& nets, int buffer_capacity) {
+    check_header(r_, obs_dim, act_dim, nets, buffer_capacity);
+  }
+  template <class T>
+  void net(const std::string& name, Mlp<T>& n) { read_params(r_, name, n); }
+  template <class T>
+  void adam(Adam<T>& opt, const char* name) { opt.load(r_, name); }
+  void replay(ReplayBuffer& b) { b.load(r_); }
+  void noise(ExplorationNoise& n) { n.load(r_); }
+  void rng(Rng& r, const char* what) { read_rng(r_, r, what); }
+  template <class T>
+  void value(T& v, const char* what) { v = r_.get<T>(what); }
+  template <class T>
+  void array(std::vector<T>& v, const char* what) { r_.get_array(v.data(), v.size(), what); }
+
+ private:
+  ByteReader& r_;
+};
+
+// The envelope around fields(SaveArchive&).
+template <class Fields>
+void save_checkpoint(ByteWriter& w, Method m, Fields&& fields) {
+  const std::size_t begin = begin_checkpoint(w, m);
+  SaveArchive ar(w);
+  fields(ar);
+  end_checkpoint(w, begin);
+}
+// Opens the envelope, runs fields(LoadArchive&) and requires the payload to end there.
+template <class Fields>
+void load_checkpoint(ByteReader& r, Method m, Fields&& fields) {
+  ByteReader payload = open_checkpoint(r, m);
+  LoadArchive ar(payload);
+  fields(ar);
+  if (!payload.at_end())
+    throw FormatError("checkpoint has " + std::to_string(payload.remaining()) + " unexpected trailing payload bytes");
 }
 
 // `trained` as the agent type A (load_networks_from), or std::invalid_argument naming `method`.

@@ -172,45 +172,31 @@ std::vector<NetShape> Ddpg::shapes() const {
   return {{"actor", nets_->actor.sizes()}, {"critic", nets_->critic.sizes()}};
 }
 
-void Ddpg::save(ByteWriter& w) const {
-  const std::size_t begin = begin_checkpoint(w, Method::ddpg);
-  write_header(w, obs_dim_, act_dim_, shapes(), buffer_.capacity());
-  write_params(w, "actor", nets_->actor);
-  write_params(w, "critic", nets_->critic);
-  write_params(w, "actor_target", nets_->actor_target);
-  write_params(w, "critic_target", nets_->critic_target);
-  actor_opt_.save(w);
-  critic_opt_.save(w);
-  buffer_.save(w);
-  noise_.save(w);
-  write_rng(w, sample_rng_);
-  write_rng(w, noise_rng_);
-  w.put<std::int64_t>(updates_);
-  end_checkpoint(w, begin);
+// The checkpoint payload, in order: one list for save and load (agent_util.hpp).
+template <class Self, class Ar>
+void Ddpg::fields(Self& a, Ar& ar) {
+  ar.header(a.obs_dim_, a.act_dim_, a.shapes(), a.buffer_.capacity());
+  ar.net("actor", a.nets_->actor);
+  ar.net("critic", a.nets_->critic);
+  ar.net("actor_target", a.nets_->actor_target);
+  ar.net("critic_target", a.nets_->critic_target);
+  ar.adam(a.actor_opt_, "actor");
+  ar.adam(a.critic_opt_, "critic");
+  ar.replay(a.buffer_);
+  ar.noise(a.noise_);
+  ar.rng(a.sample_rng_, "sample rng");
+  ar.rng(a.noise_rng_, "noise rng");
+  ar.value(a.updates_, "update count");
 }
 
-void Ddpg::read_state(ByteReader& r) {
-  ByteReader p = open_checkpoint(r, Method::ddpg);
-  check_header(p, obs_dim_, act_dim_, shapes(), buffer_.capacity());
-  read_params(p, "actor", nets_->actor);
-  read_params(p, "critic", nets_->critic);
-  read_params(p, "actor_target", nets_->actor_target);
-  read_params(p, "critic_target", nets_->critic_target);
-  actor_opt_.load(p, "actor");
-  critic_opt_.load(p, "critic");
-  buffer_.load(p);
-  noise_.load(p);
-  read_rng(p, sample_rng_, "sample rng");
-  read_rng(p, noise_rng_, "noise rng");
-  updates_ = p.get<std::int64_t>("update count");
-  if (!p.at_end())
-    throw FormatError("checkpoint has " + std::to_string(p.remaining()) + " unexpected trailing payload bytes");
+void Ddpg::save(ByteWriter& w) const {
+  save_checkpoint(w, Method::ddpg, [this](SaveArchive& ar) { fields(*this, ar); });
 }
 
 void Ddpg::load(ByteReader& r) {
   // Read into a fresh agent and swap, so a FormatError leaves *this untouched.
   Ddpg fresh(p_, obs_dim_, act_dim_, 0);
-  fresh.read_state(r);
+  load_checkpoint(r, Method::ddpg, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
   *this = std::move(fresh);
 }
 

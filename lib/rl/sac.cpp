@@ -299,50 +299,34 @@ std::vector<NetShape> Sac::shapes() const {
   return {{"actor", nets_->actor.sizes()}, {"critic", nets_->q1.sizes()}};
 }
 
-void Sac::save(ByteWriter& w) const {
-  const std::size_t begin = begin_checkpoint(w, Method::sac);
-  write_header(w, obs_dim_, act_dim_, shapes(), buffer_.capacity());
-  write_params(w, "actor", nets_->actor);
-  write_params(w, "q1", nets_->q1);
-  write_params(w, "q2", nets_->q2);
-  write_params(w, "q1_target", nets_->q1_target);
-  write_params(w, "q2_target", nets_->q2_target);
-  w.put_vector(log_alpha_);
-  actor_opt_.save(w);
-  critic_opt_.save(w);
-  alpha_opt_.save(w);
-  buffer_.save(w);
-  write_rng(w, sample_rng_);
-  write_rng(w, noise_rng_);
-  write_rng(w, update_rng_);
-  w.put<std::int64_t>(updates_);
-  end_checkpoint(w, begin);
+// The checkpoint payload, in order: one list for save and load (agent_util.hpp).
+template <class Self, class Ar>
+void Sac::fields(Self& a, Ar& ar) {
+  ar.header(a.obs_dim_, a.act_dim_, a.shapes(), a.buffer_.capacity());
+  ar.net("actor", a.nets_->actor);
+  ar.net("q1", a.nets_->q1);
+  ar.net("q2", a.nets_->q2);
+  ar.net("q1_target", a.nets_->q1_target);
+  ar.net("q2_target", a.nets_->q2_target);
+  ar.array(a.log_alpha_, "log_alpha");
+  ar.adam(a.actor_opt_, "actor");
+  ar.adam(a.critic_opt_, "critic");
+  ar.adam(a.alpha_opt_, "log_alpha");
+  ar.replay(a.buffer_);
+  ar.rng(a.sample_rng_, "sample rng");
+  ar.rng(a.noise_rng_, "noise rng");
+  ar.rng(a.update_rng_, "update rng");
+  ar.value(a.updates_, "update count");
 }
 
-void Sac::read_state(ByteReader& r) {
-  ByteReader p = open_checkpoint(r, Method::sac);
-  check_header(p, obs_dim_, act_dim_, shapes(), buffer_.capacity());
-  read_params(p, "actor", nets_->actor);
-  read_params(p, "q1", nets_->q1);
-  read_params(p, "q2", nets_->q2);
-  read_params(p, "q1_target", nets_->q1_target);
-  read_params(p, "q2_target", nets_->q2_target);
-  p.get_array(log_alpha_.data(), 1, "log_alpha");
-  actor_opt_.load(p, "actor");
-  critic_opt_.load(p, "critic");
-  alpha_opt_.load(p, "log_alpha");
-  buffer_.load(p);
-  read_rng(p, sample_rng_, "sample rng");
-  read_rng(p, noise_rng_, "noise rng");
-  read_rng(p, update_rng_, "update rng");
-  updates_ = p.get<std::int64_t>("update count");
-  if (!p.at_end())
-    throw FormatError("checkpoint has " + std::to_string(p.remaining()) + " unexpected trailing payload bytes");
+void Sac::save(ByteWriter& w) const {
+  save_checkpoint(w, Method::sac, [this](SaveArchive& ar) { fields(*this, ar); });
 }
 
 void Sac::load(ByteReader& r) {
+  // Read into a fresh agent and swap, so a FormatError leaves *this untouched.
   Sac fresh(p_, obs_dim_, act_dim_, 0);
-  fresh.read_state(r);
+  load_checkpoint(r, Method::sac, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
   *this = std::move(fresh);
 }
 

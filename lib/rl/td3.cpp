@@ -192,52 +192,35 @@ std::vector<NetShape> Td3::shapes() const {
   return {{"actor", nets_->actor.sizes()}, {"critic", nets_->q1.sizes()}};
 }
 
-void Td3::save(ByteWriter& w) const {
-  const std::size_t begin = begin_checkpoint(w, Method::td3);
-  write_header(w, obs_dim_, act_dim_, shapes(), buffer_.capacity());
-  write_params(w, "actor", nets_->actor);
-  write_params(w, "q1", nets_->q1);
-  write_params(w, "q2", nets_->q2);
-  write_params(w, "actor_target", nets_->actor_target);
-  write_params(w, "q1_target", nets_->q1_target);
-  write_params(w, "q2_target", nets_->q2_target);
-  actor_opt_.save(w);
-  critic_opt_.save(w);
-  buffer_.save(w);
-  noise_.save(w);
-  write_rng(w, sample_rng_);
-  write_rng(w, noise_rng_);
-  write_rng(w, update_rng_);
-  w.put<std::int64_t>(updates_);
-  w.put<double>(last_actor_loss_);
-  end_checkpoint(w, begin);
+// The checkpoint payload, in order: one list for save and load (agent_util.hpp).
+template <class Self, class Ar>
+void Td3::fields(Self& a, Ar& ar) {
+  ar.header(a.obs_dim_, a.act_dim_, a.shapes(), a.buffer_.capacity());
+  ar.net("actor", a.nets_->actor);
+  ar.net("q1", a.nets_->q1);
+  ar.net("q2", a.nets_->q2);
+  ar.net("actor_target", a.nets_->actor_target);
+  ar.net("q1_target", a.nets_->q1_target);
+  ar.net("q2_target", a.nets_->q2_target);
+  ar.adam(a.actor_opt_, "actor");
+  ar.adam(a.critic_opt_, "critic");
+  ar.replay(a.buffer_);
+  ar.noise(a.noise_);
+  ar.rng(a.sample_rng_, "sample rng");
+  ar.rng(a.noise_rng_, "noise rng");
+  ar.rng(a.update_rng_, "update rng");
+  ar.value(a.updates_, "update count");
+  ar.value(a.last_actor_loss_, "last actor loss");
 }
 
-void Td3::read_state(ByteReader& r) {
-  ByteReader p = open_checkpoint(r, Method::td3);
-  check_header(p, obs_dim_, act_dim_, shapes(), buffer_.capacity());
-  read_params(p, "actor", nets_->actor);
-  read_params(p, "q1", nets_->q1);
-  read_params(p, "q2", nets_->q2);
-  read_params(p, "actor_target", nets_->actor_target);
-  read_params(p, "q1_target", nets_->q1_target);
-  read_params(p, "q2_target", nets_->q2_target);
-  actor_opt_.load(p, "actor");
-  critic_opt_.load(p, "critic");
-  buffer_.load(p);
-  noise_.load(p);
-  read_rng(p, sample_rng_, "sample rng");
-  read_rng(p, noise_rng_, "noise rng");
-  read_rng(p, update_rng_, "update rng");
-  updates_ = p.get<std::int64_t>("update count");
-  last_actor_loss_ = p.get<double>("last actor loss");
-  if (!p.at_end())
-    throw FormatError("checkpoint has " + std::to_string(p.remaining()) + " unexpected trailing payload bytes");
+void Td3::save(ByteWriter& w) const {
+  save_checkpoint(w, Method::td3, [this](SaveArchive& ar) { fields(*this, ar); });
 }
 
 void Td3::load(ByteReader& r) {
+  // Read into a fresh agent and swap, so a FormatError leaves *this untouched.
   Td3 fresh(p_, obs_dim_, act_dim_, 0);
-  fresh.read_state(r);
+  load_checkpoint(r, Method::td3, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
   *this = std::move(fresh);
 }
 

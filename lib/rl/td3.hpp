@@ -65,7 +65,9 @@ class Td3 final : public Agent {
   std::int64_t updates() const { return updates_; }
 
  private:
-  void read_state(ByteReader& r);
+  // The checkpoint payload (Self: this type, const to save), for SaveArchive and LoadArchive.
+  template <class Self, class Ar>
+  static void fields(Self& agent, Ar& ar);
   std::vector<NetShape> shapes() const;
 
   AgentParams p_;
