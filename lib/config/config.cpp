@@ -463,6 +463,7 @@ void fields(V& v, AgentParams& p) {
   v("warmup", p.warmup, nonneg);
   v("updates_per_step", p.updates_per_step, nonneg);
   v("arrival_repeats", p.arrival_repeats, Range{1, 100});
+  v("mirror_augmentation", p.mirror_augmentation);
   v("grad_clip", p.grad_clip, nonneg);
   v("critic_loss", p.critic_loss, std::vector<std::string>{"auto", "huber", "mse"});
   v("noise", p.noise, std::vector<std::string>{"ou", "gaussian"});

@@ -187,6 +187,7 @@ struct AgentParams {
   int warmup = 1024;            // updates start once the buffer holds more than this
   double updates_per_step = 1.0;
   int arrival_repeats = 3;      // arrival transitions pushed this many times
+  bool mirror_augmentation = false;  // also store each transition reflected in y (docs/mirror_augmentation.md)
   double grad_clip = 0.0;       // 0 = off (global L2 norm)
   std::string critic_loss = "auto";  // auto (DDPG huber, others mse) | huber | mse
   // DDPG exploration (TD3 always uses Gaussian noise of noise_sigma, Fujimoto 2018)

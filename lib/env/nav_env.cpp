@@ -1,7 +1,10 @@
 #include "env/nav_env.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+
+#include "config/config.hpp"
 
 namespace huauv {
 
@@ -180,5 +183,46 @@ StepResult NavEnv::step_lee_baseline() {
       },
       Eigen::Vector3d::Zero());
 }
+
+YMirror::YMirror(const ExperimentConfig& cfg) : beams_(std::min(cfg.sensor.beams, 20)) {
+  auto refuse = [](const std::string& why) {
+    throw ConfigError("agent.mirror_augmentation: " + why + ", so the flight reflected in y is not a flight of this world");
+  };
+  const SensorParams& sp = cfg.sensor;
+  // update_observation keeps the first 20 beams: all of them only when there are at most 20.
+  if (sp.fov_min_deg != -sp.fov_max_deg || (sp.beams == 1 && sp.fov_min_deg != 0.0) || sp.beams > 20) {
+    std::ostringstream o;
+    o << "the sensor fan (" << sp.beams << " beams, " << sp.fov_min_deg << " to " << sp.fov_max_deg
+      << " deg) is not symmetric about the body x axis, or has more than the 20 observed beams";
+    refuse(o.str());
+  }
+  // The wind and current processes are isotropic in x-y only without a mean.
+  if (cfg.wind.enabled && cfg.wind.mu != 0.0) refuse("wind.mu is not 0");
+  if (cfg.current.model != CurrentModel::none && cfg.current.velocity[1] != 0.0) refuse("current.velocity has a y component");
+  const Scenario& s = cfg.scenario;
+  if (s.start[1] != 0.0 || s.start_yaw != 0.0) refuse("the training start pose is not on y = 0 facing +x");
+  for (const Riser& r : s.risers) {
+    bool twin = false;
+    for (const Riser& q : s.risers)
+      twin |= q.x == r.x && q.y == -r.y && q.radius == r.radius && q.z_min == r.z_min && q.z_max == r.z_max;
+    if (!twin) {
+      std::ostringstream o;
+      o << "the riser at (" << r.x << ", " << r.y << ") has no mirror image at (" << r.x << ", " << -r.y << ")";
+      refuse(o.str());
+    }
+  }
+}
+
+Observation YMirror::observation(const Observation& o) const {
+  Observation m = o;
+  for (int i = 0; i < beams_; ++i) m[i] = o[beams_ - 1 - i];
+  // 0 - x, not -x: the mirror of a zero is +0, as the mirrored flight computes it (reset's
+  // previous action), so reflected observations are bit-identical to the mirrored flight's.
+  m[22] = 0.0f - o[22];  // previous action's yaw change
+  m[23] = 0.0f - o[23];  // heading error to the target
+  return m;
+}
+
+std::array<float, kActDim> YMirror::action(const float* a) const { return {a[0], a[1], 0.0f - a[2]}; }
 
 }  // namespace huauv

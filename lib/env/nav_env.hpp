@@ -89,4 +89,24 @@ class NavEnv {
   int latency_control_steps_;  // task.action_latency in control steps
 };
 
+// The mirror image y -> -y of the task (docs/model.md §5; docs/mirror_augmentation.md). The
+// tank, risers, start pose, rotor layout, sensor fan, Lee controller and medium are symmetric
+// in y except the vehicle's two small chiral terms (tests/test_env_nav.cpp, mirror test), so
+// the reflection of a transition is a transition of the mirrored flight:
+//   beams 0..n-1 reversed (beam angle -> -angle: the fan is symmetric about the body x axis),
+//   previous action and action: the yaw change [2] negated (speed and vertical speed kept),
+//   heading error [23] negated, elevation [24] and distance [25] kept;
+//   reward, arrival and collision unchanged (they depend on distances and z only).
+class YMirror {
+ public:
+  // ConfigError naming agent.mirror_augmentation where the sensor fan, the risers or the start
+  // pose are not symmetric in y (the reflection would not be a flight of this world).
+  explicit YMirror(const ExperimentConfig& cfg);
+  Observation observation(const Observation& o) const;
+  std::array<float, kActDim> action(const float* a) const;
+
+ private:
+  int beams_;  // beams in the observation
+};
+
 }  // namespace huauv

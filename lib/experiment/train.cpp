@@ -129,6 +129,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   const std::string identity = config_identity(cfg);
 
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, 1));
+  const std::optional<YMirror> mirror = cfg.agent.mirror_augmentation ? std::optional<YMirror>(cfg) : std::nullopt;
   TrainLoopState loop;
   std::optional<io::H5Output> file;
 
@@ -266,6 +267,11 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
       if (!is_eval) {
         rl::store_transition(*agent, cfg.agent.arrival_repeats, obs.data(), action_f, static_cast<float>(sr.reward),
                              env.observation().data(), sr.arrived, sr.collision);
+        if (mirror) {  // and its mirror image in y (agent.mirror_augmentation)
+          const Observation ms = mirror->observation(obs), ms2 = mirror->observation(env.observation());
+          rl::store_transition(*agent, cfg.agent.arrival_repeats, ms.data(), mirror->action(action_f).data(),
+                               static_cast<float>(sr.reward), ms2.data(), sr.arrived, sr.collision);
+        }
         ++loop.env_steps;
         loop.update_credit += cfg.agent.updates_per_step;
         while (loop.update_credit >= 1.0) {

@@ -153,7 +153,7 @@ class LoadArchive {
 
 // The envelope around fields(SaveArchive&).
 template <class Fields>
-void save_checkpoint(ByteWriter& w, Method m, Fields&& fields) {
+void save_fields(ByteWriter& w, Method m, Fields&& fields) {
   const std::size_t begin = begin_checkpoint(w, m);
   SaveArchive ar(w);
   fields(ar);
@@ -161,7 +161,7 @@ void save_checkpoint(ByteWriter& w, Method m, Fields&& fields) {
 }
 // Opens the envelope, runs fields(LoadArchive&) and requires the payload to end there.
 template <class Fields>
-void load_checkpoint(ByteReader& r, Method m, Fields&& fields) {
+void load_fields(ByteReader& r, Method m, Fields&& fields) {
   ByteReader payload = open_checkpoint(r, m);
   LoadArchive ar(payload);
   fields(ar);

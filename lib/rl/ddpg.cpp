@@ -190,13 +190,13 @@ void Ddpg::fields(Self& a, Ar& ar) {
 }
 
 void Ddpg::save(ByteWriter& w) const {
-  save_checkpoint(w, Method::ddpg, [this](SaveArchive& ar) { fields(*this, ar); });
+  save_fields(w, Method::ddpg, [this](SaveArchive& ar) { fields(*this, ar); });
 }
 
 void Ddpg::load(ByteReader& r) {
   // Read into a fresh agent and swap, so a FormatError leaves *this untouched.
   Ddpg fresh(p_, obs_dim_, act_dim_, 0);
-  load_checkpoint(r, Method::ddpg, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
+  load_fields(r, Method::ddpg, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
   *this = std::move(fresh);
 }
 

@@ -320,13 +320,13 @@ void Sac::fields(Self& a, Ar& ar) {
 }
 
 void Sac::save(ByteWriter& w) const {
-  save_checkpoint(w, Method::sac, [this](SaveArchive& ar) { fields(*this, ar); });
+  save_fields(w, Method::sac, [this](SaveArchive& ar) { fields(*this, ar); });
 }
 
 void Sac::load(ByteReader& r) {
   // Read into a fresh agent and swap, so a FormatError leaves *this untouched.
   Sac fresh(p_, obs_dim_, act_dim_, 0);
-  load_checkpoint(r, Method::sac, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
+  load_fields(r, Method::sac, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
   *this = std::move(fresh);
 }
 

@@ -214,13 +214,13 @@ void Td3::fields(Self& a, Ar& ar) {
 }
 
 void Td3::save(ByteWriter& w) const {
-  save_checkpoint(w, Method::td3, [this](SaveArchive& ar) { fields(*this, ar); });
+  save_fields(w, Method::td3, [this](SaveArchive& ar) { fields(*this, ar); });
 }
 
 void Td3::load(ByteReader& r) {
   // Read into a fresh agent and swap, so a FormatError leaves *this untouched.
   Td3 fresh(p_, obs_dim_, act_dim_, 0);
-  load_checkpoint(r, Method::td3, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
+  load_fields(r, Method::td3, [&fresh](LoadArchive& ar) { fields(fresh, ar); });
   *this = std::move(fresh);
 }
 

@@ -1,0 +1,150 @@
+// agent.mirror_augmentation through the training loop: every stored transition is stored again
+// reflected in y, and a briefly trained augmented agent's deterministic policy is closer to
+// the mirror symmetry pi(m(s)) = m(pi(s)) than the same agent trained without it.
+//   HUAUV_MIRROR_SEEDS=5 build/tests/test_mirror_augmentation   prints the asymmetries per seed
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen AVX-512
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+#include "env/nav_env.hpp"
+#include "experiment/checkpoint.hpp"
+#include "experiment/train.hpp"
+#include "io/h5_output.hpp"
+#include "rl/agent.hpp"
+
+namespace fs = std::filesystem;
+using namespace huauv;
+
+namespace {
+
+// Small networks, short episodes, an update per env step once 64 transitions are in; the slower
+// actor (1e-4) keeps the deterministic actors from saturating their yaw output at +-1 within
+// this budget, where pi(m(s)) - m(pi(s)) is 2 whatever the critic learned.
+ExperimentConfig config(const std::string& method, bool mirror) {
+  return parse_config("scenario: env1\nmethod: " + method +
+                          "\n"
+                          "agent: {actor_hidden: [32, 32], critic_hidden: [32, 32], batch_size: 32, buffer_size: 20000,\n"
+                          "        actor_lr: 1.0e-4, warmup: 64, mirror_augmentation: " +
+                          (mirror ? "true" : "false") +
+                          "}\n"
+                          "task: {max_steps: 60, train_arrival_radius: 0.5, progress_reward: 10.0}\n"
+                          "train: {eval_every: 0, checkpoint_every: 1000}\n",
+                      "t.yaml");
+}
+
+struct TrainedRun {
+  std::unique_ptr<rl::Agent> agent;
+  std::int64_t env_steps = 0, training_arrivals = 0;
+};
+
+TrainedRun train(const std::string& method, bool mirror, std::uint64_t seed, int episodes) {
+  const ExperimentConfig c = config(method, mirror);
+  const fs::path out = fs::temp_directory_path() / ("huauv_mirror_" + std::to_string(::getpid())) /
+                       (method + (mirror ? "_on_" : "_off_") + std::to_string(seed));
+  fs::remove_all(out);
+  TrainOptions o;
+  o.episodes = episodes;
+  o.seed = seed;
+  o.out_dir = out.string();
+  o.config_yaml = dump_config(c);
+  std::atomic<bool> no_stop{false};
+  run_training(c, o, no_stop);
+  TrainedRun r;
+  r.agent = rl::make_agent(c.method, c.agent, kObsDim, kActDim, 0);
+  load_agent_from_checkpoint(checkpoint_path(out.string()), *r.agent);
+  io::H5Reader f((out / "train.h5").string());
+  r.env_steps = f.read_i64("/episodes/env_steps").back();
+  for (const auto a : f.read_i64("/episodes/arrivals")) r.training_arrivals += a;  // eval_every 0: all train
+  fs::remove_all(out);
+  return r;
+}
+
+// A fixed set of states: the observations of random-action training-protocol flights in env 1,
+// each with its mirror image (so the set is itself symmetric).
+std::vector<Observation> fixed_states() {
+  const ExperimentConfig c = config("sac", false);
+  const YMirror m(c);
+  NavEnv env(c);
+  Rng rng(2024);
+  std::vector<Observation> states;
+  for (int e = 0; e < 8; ++e) {
+    env.reset_training(Rng::derive(99, e), e);
+    for (int k = 0; k < 40; ++k) {
+      states.push_back(env.observation());
+      states.push_back(m.observation(env.observation()));
+      if (env.step(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))).done()) break;
+    }
+  }
+  return states;
+}
+
+// mean over s of |pi(m(s)) - m(pi(s))| (Euclidean norm over the 3 action components).
+double asymmetry(rl::Agent& agent, const std::vector<Observation>& states) {
+  const YMirror m(config("sac", false));
+  double sum = 0;
+  for (const Observation& s : states) {
+    float a[kActDim], am[kActDim];
+    agent.act(s.data(), a, false);
+    agent.act(m.observation(s).data(), am, false);
+    const auto ma = m.action(a);
+    double d2 = 0;
+    for (int i = 0; i < kActDim; ++i) d2 += (am[i] - ma[i]) * double(am[i] - ma[i]);
+    sum += std::sqrt(d2);
+  }
+  return sum / static_cast<double>(states.size());
+}
+
+constexpr int kEpisodes = 40;
+
+}  // namespace
+
+// The augmented run stores each transition twice (arrivals arrival_repeats times, then their
+// mirror images as often): its buffer holds exactly twice the pushes of its env steps.
+TEST(MirrorAugmentation, StoresEveryTransitionTwice) {
+  const TrainedRun off = train("ddpg", false, 3, 6);
+  const TrainedRun on = train("ddpg", true, 3, 6);
+  const int extra = config("ddpg", false).agent.arrival_repeats - 1;
+  EXPECT_EQ(off.agent->buffer_size(), static_cast<std::size_t>(off.env_steps + extra * off.training_arrivals));
+  EXPECT_EQ(on.agent->buffer_size(), static_cast<std::size_t>(2 * (on.env_steps + extra * on.training_arrivals)));
+  EXPECT_GT(on.env_steps, 100);
+}
+
+class MirrorSymmetry : public ::testing::TestWithParam<std::string> {};
+
+// Same seeds, same episode budget (40 episodes of 60 steps, one update per step). The margins
+// come from seeds 1..5 (docs/mirror_augmentation.md): augmented / unaugmented mean asymmetry
+// 0.27 for SAC (per seed 0.09 to 0.44) and 0.58 for TD3 (0.31 to 0.96); seeds 1..3 here give
+// 0.24 and 0.37. DDPG shows no consistent effect at this budget and is not asserted.
+TEST_P(MirrorSymmetry, AugmentedPolicyIsCloserToSymmetric) {
+  const std::string method = GetParam();
+  const double margin = method == "sac" ? 0.5 : 0.7;
+  const std::vector<Observation> states = fixed_states();
+  ASSERT_GT(states.size(), 200u);
+  const int seeds = std::getenv("HUAUV_MIRROR_SEEDS") ? std::atoi(std::getenv("HUAUV_MIRROR_SEEDS")) : 3;
+  double sum_off = 0, sum_on = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    TrainedRun off = train(method, false, seed, kEpisodes);
+    TrainedRun on = train(method, true, seed, kEpisodes);
+    const double a_off = asymmetry(*off.agent, states), a_on = asymmetry(*on.agent, states);
+    sum_off += a_off;
+    sum_on += a_on;
+    if (std::getenv("HUAUV_MIRROR_SEEDS"))
+      std::printf("%s seed %d: asymmetry off %.4f on %.4f ratio %.3f\n", method.c_str(), seed, a_off, a_on,
+                  a_on / a_off);
+  }
+  EXPECT_LT(sum_on, margin * sum_off) << method << ": mean asymmetry augmented " << sum_on / seeds
+                                      << ", unaugmented " << sum_off / seeds;
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, MirrorSymmetry, ::testing::Values("sac", "td3"),
+                         [](const auto& info) { return info.param; });
