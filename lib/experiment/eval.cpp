@@ -1,5 +1,6 @@
 #include "experiment/eval.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 
 #include "config/config.hpp"
 #include "experiment/version.hpp"
+#include "experiment/log_tables.hpp"
 #include "io/h5_output.hpp"
 
 namespace huauv {
@@ -16,64 +18,31 @@ namespace {
 // Rng::derive stream of the policy noise of an evaluation trial (the simulator uses 101-103).
 constexpr std::uint64_t kPolicyNoiseStream = 201;
 
-using io::Column;
-using io::DType;
-
-const std::vector<Column>& eval_columns() {
-  static const std::vector<Column> cols = {
-      {"trial", DType::i32, 1, "", "trial index i"},
-      {"seed", DType::i64, 1, "", "trial seed S + i"},
-      {"success", DType::i32, 1, "", "1 if the target was reached"},
-      {"outcome", DType::i32, 1, "", "0 arrived, 1 collision, 2 time-out"},
-      {"collision_cause", DType::i32, 1, "", "0 none, 1 range < collision_range, 2 floor, 3 ceiling, 4 contact"},
-      {"t_air", DType::f64, 1, "s", "simulated time with z > 0"},
-      {"t_under", DType::f64, 1, "s", "simulated time with z <= 0"},
-      {"steps", DType::i32, 1, "", "env steps (0.2 s each)"},
-      {"final_distance", DType::f64, 1, "m", "distance to the target at the end"},
-      {"alpha", DType::f64, 1, "", "SAC temperature after the trial (0 for DDPG, TD3 and lee)"},
-      {"updates", DType::i64, 1, "", "network updates made during this evaluation so far (eval.continue_training)"},
-  };
-  return cols;
+template <int N>
+std::array<double, N> arr(const Eigen::Matrix<double, N, 1>& v) {
+  std::array<double, N> a;
+  for (int i = 0; i < N; ++i) a[i] = v[i];
+  return a;
 }
 
-const std::vector<Column>& trajectory_columns() {
-  static const std::vector<Column> cols = {
-      {"trial", DType::i32, 1, "", "trial index"},
-      {"step", DType::i32, 1, "", "0 = reset state, k = after env step k"},
-      {"time", DType::f64, 1, "s", "simulated time"},
-      {"position", DType::f64, 3, "m", "body origin, world ENU"},
-      {"orientation", DType::f64, 4, "", "quaternion w, x, y, z (body FLU to world)"},
-      {"linear_velocity", DType::f64, 3, "m/s", "world frame"},
-      {"angular_velocity", DType::f64, 3, "rad/s", "body frame"},
-      {"rotor_speed", DType::f64, 4, "rad/s", "actual rotor speeds"},
-      {"action", DType::f64, 3, "", "agent action in [-1,1]^3 applied during this step (NaN for lee)"},
-      {"ranges", DType::f32, 20, "m", "range scan after the step (20 = no return, 0 = closer than range_min)"},
-      {"medium", DType::u8, 1, "", "0 air (z > 0), 1 water"},
-      {"distance", DType::f64, 1, "m", "distance to the target"},
-      {"reward", DType::f64, 1, "", "reward of this step"},
-  };
-  return cols;
-}
-
-void write_step(io::Table& t, int trial, int step, const NavEnv& env, const Eigen::Vector3d& action, double reward,
-                bool lee) {
+TrajectoryRow trajectory_row(int trial, int step, const NavEnv& env, const Eigen::Vector3d& action, double reward,
+                             bool lee) {
   const VehicleState& s = env.vehicle();
-  t.put(0, trial);
-  t.put(1, step);
-  t.put(2, s.time);
-  t.put(3, s.position.data(), 3);
-  const double q[4] = {s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()};
-  t.put(4, q, 4);
-  t.put(5, s.linear_velocity.data(), 3);
-  t.put(6, s.angular_velocity.data(), 3);
-  t.put(7, s.rotor_speed.data(), 4);
-  const double nan3[3] = {NAN, NAN, NAN};
-  t.put(8, lee ? nan3 : action.data(), 3);
-  t.put(9, env.observation().data(), 20);
-  t.put(10, static_cast<int>(s.medium()));
-  t.put(11, env.distance_to_target());
-  t.put(12, reward);
-  t.end_row();
+  TrajectoryRow row;
+  row.trial = trial;
+  row.step = step;
+  row.time = s.time;
+  row.position = arr(s.position);
+  row.orientation = {s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()};
+  row.linear_velocity = arr(s.linear_velocity);
+  row.angular_velocity = arr(s.angular_velocity);
+  row.rotor_speed = arr(s.rotor_speed);
+  row.action = lee ? std::array<double, 3>{NAN, NAN, NAN} : arr(action);
+  std::copy_n(env.observation().begin(), kTrajectoryRanges, row.ranges.begin());
+  row.medium = static_cast<std::uint8_t>(s.medium());
+  row.distance = env.distance_to_target();
+  row.reward = reward;
+  return row;
 }
 
 double mean(const std::vector<double>& v) {
@@ -182,8 +151,8 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     throw std::invalid_argument("run_eval: on_transition is given exactly when policy_kind is continued_training");
 
   std::optional<io::H5Output> file;
-  io::Table* trials_t = nullptr;
-  io::Table* traj_t = nullptr;
+  std::optional<io::TableOf<EvalRow>> trials_t;
+  std::optional<io::TableOf<TrajectoryRow>> traj_t;
   if (!opt.out.empty()) {
     file.emplace(io::H5Output::create(opt.out));
     file->set_attr("/", "config", config_yaml);
@@ -198,8 +167,8 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     file->set_attr("/", "trials_requested", opt.trials);
     file->set_attr("/", "checkpoint", opt.checkpoint);
     file->set_attr("/", "policy", lee ? std::string("lee") : opt.policy_kind);
-    trials_t = &file->table("/eval", eval_columns());
-    if (opt.record_trajectories) traj_t = &file->table("/trajectory", trajectory_columns());
+    trials_t.emplace(*file, "/eval");
+    if (opt.record_trajectories) traj_t.emplace(*file, "/trajectory");
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -215,24 +184,26 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     if (opt.begin_trial) opt.begin_trial(Rng::derive(seed, kPolicyNoiseStream));
     StepObserver obs;
     if (traj_t)
-      obs = [&](const NavEnv& e, int step, const Eigen::Vector3d& a, double rew) { write_step(*traj_t, i, step, e, a, rew, lee); };
+      obs = [&](const NavEnv& e, int step, const Eigen::Vector3d& a, double rew) {
+        traj_t->append(trajectory_row(i, step, e, a, rew, lee));
+      };
     const TrialResult r = run_trial(env, start, cfg.scenario.start_yaw, target, seed, policy, obs, opt.on_transition);
     results.push_back(r);
     if (trials_t) {
-      io::Table& t = *trials_t;
-      t.put(0, i);
-      t.put(1, static_cast<std::int64_t>(seed));
-      t.put(2, r.success);
-      t.put(3, static_cast<int>(r.outcome));
-      t.put(4, static_cast<int>(r.cause));
-      t.put(5, r.t_air);
-      t.put(6, r.t_under);
-      t.put(7, r.steps);
-      t.put(8, r.final_distance);
       const LearnerState ls = opt.learner_state ? opt.learner_state() : LearnerState{};
-      t.put(9, ls.alpha);
-      t.put(10, ls.updates);
-      t.end_row();
+      EvalRow row;
+      row.trial = i;
+      row.seed = static_cast<std::int64_t>(seed);
+      row.success = r.success;
+      row.outcome = static_cast<int>(r.outcome);
+      row.collision_cause = static_cast<int>(r.cause);
+      row.t_air = r.t_air;
+      row.t_under = r.t_under;
+      row.steps = r.steps;
+      row.final_distance = r.final_distance;
+      row.alpha = ls.alpha;
+      row.updates = ls.updates;
+      trials_t->append(row);
     }
     if (on_trial) on_trial(i, r);
   }

@@ -17,45 +17,10 @@
 namespace huauv {
 
 namespace fs = std::filesystem;
-using io::Column;
-using io::DType;
 
 namespace {
 
 constexpr std::uint64_t kEpisodeSeedStream = 7;
-
-const std::vector<Column>& episode_columns() {
-  static const std::vector<Column> cols = {
-      {"episode", DType::i32, 1, "", "episode index (0-based)"},
-      {"return", DType::f64, 1, "", "sum of rewards"},
-      {"steps", DType::i32, 1, "", "env steps in the episode"},
-      {"arrivals", DType::i32, 1, "", "targets reached"},
-      {"collision", DType::i32, 1, "", "1 if the episode ended in a collision"},
-      {"collision_cause", DType::i32, 1, "", "0 none, 1 range, 2 floor, 3 ceiling, 4 contact"},
-      {"eval", DType::i32, 1, "", "1 for a deterministic evaluation episode (no noise, no updates, not stored)"},
-      {"env_steps", DType::i64, 1, "", "cumulative training env steps"},
-      {"updates", DType::i64, 1, "", "cumulative gradient updates"},
-      {"wall_time", DType::f64, 1, "s", "cumulative wall-clock time (not reproducible)"},
-      {"alpha", DType::f64, 1, "", "SAC temperature at episode end (0 for DDPG/TD3)"},
-      {"mean_q", DType::f64, 1, "", "mean Q of the updates in this episode"},
-      {"critic_loss", DType::f64, 1, "", "mean critic loss of the updates in this episode"},
-      {"t_air", DType::f64, 1, "s", "simulated time with z > 0"},
-      {"t_under", DType::f64, 1, "s", "simulated time with z <= 0"},
-  };
-  return cols;
-}
-
-const std::vector<Column>& step_columns() {
-  static const std::vector<Column> cols = {
-      {"episode", DType::i32, 1, "", "episode index"},
-      {"step", DType::i32, 1, "", "env step within the episode (1-based)"},
-      {"position", DType::f64, 3, "m", "body origin after the step"},
-      {"action", DType::f32, 3, "", "action applied"},
-      {"target", DType::f64, 3, "m", "current target"},
-      {"reward", DType::f64, 1, "", "reward"},
-  };
-  return cols;
-}
 
 // Config identity for resume: everything except the run length must match the checkpoint.
 std::string config_identity(const ExperimentConfig& cfg) {
@@ -152,7 +117,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     // then the consistent copy to continue from.
     auto open_log = [&]() -> io::Table& {
       file.emplace(io::H5Output::open_append(h5_file.string()));
-      return file->table("/episodes", episode_columns());
+      return file->table("/episodes", io::columns_of<EpisodeRecord>());
     };
     io::Table* ep_ptr = nullptr;
     try {
@@ -169,7 +134,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
       throw std::runtime_error("--resume: " + h5_file.string() + " holds " + std::to_string(ep.rows()) +
                                " episodes but the checkpoint is at " + std::to_string(loop.episode));
     ep.truncate(loop.episode);
-    if (cfg.train.log_steps) file->table("/steps", step_columns()).truncate(loop.step_rows);
+    if (cfg.train.log_steps) file->table("/steps", io::columns_of<StepRow>()).truncate(loop.step_rows);
   } else {
     if (fs::exists(ckpt_file))
       throw std::runtime_error(opt.out_dir + " already holds a training run (" + ckpt_file +
@@ -184,11 +149,11 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     file->set_attr("/", "git_commit", git_commit());
     file->set_attr("/", "method", method_name(cfg.method));
     file->set_attr("/", "scenario", cfg.scenario.name);
-    file->table("/episodes", episode_columns());
-    if (cfg.train.log_steps) file->table("/steps", step_columns());
+    file->table("/episodes", io::columns_of<EpisodeRecord>());
+    if (cfg.train.log_steps) file->table("/steps", io::columns_of<StepRow>());
     file->commit(false);
     file.emplace(io::H5Output::open_append(h5_file.string()));
-    file->table("/episodes", episode_columns());
+    file->table("/episodes", io::columns_of<EpisodeRecord>());
   }
   // The resolved config with the binary that started the run; a resume adds a line naming its
   // own binary, so a run continued by a newer build says so.
@@ -203,8 +168,9 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     write_text_atomic(cfg_copy, "# huauv " + version_string() + "\n" + opt.config_yaml);
   }
   file->set_attr("/", "episodes_requested", opt.episodes);
-  io::Table& ep_table = file->table("/episodes", episode_columns());
-  io::Table* step_table = cfg.train.log_steps ? &file->table("/steps", step_columns()) : nullptr;
+  io::TableOf<EpisodeRecord> ep_table(*file, "/episodes");
+  std::optional<io::TableOf<StepRow>> step_table;
+  if (cfg.train.log_steps) step_table.emplace(*file, "/steps");
 
   const int keep_every = cfg.train.keep_checkpoints_every;
   auto keep_due = [&]() { return keep_every > 0 && loop.episode % keep_every == 0; };
@@ -255,13 +221,14 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
       rec.ret += sr.reward;
       rec.arrivals += sr.arrived;
       if (step_table) {
-        step_table->put(0, e);
-        step_table->put(1, env.episode().step);
-        step_table->put(2, env.vehicle().position.data(), 3);
-        step_table->put(3, action_f, 3);
-        step_table->put(4, env.episode().target.data(), 3);
-        step_table->put(5, sr.reward);
-        step_table->end_row();
+        StepRow row;
+        row.episode = e;
+        row.step = env.episode().step;
+        std::copy_n(env.vehicle().position.data(), 3, row.position.begin());
+        std::copy_n(action_f, 3, row.action.begin());
+        std::copy_n(env.episode().target.data(), 3, row.target.begin());
+        row.reward = sr.reward;
+        step_table->append(row);
       }
       if (!is_eval) {
         rl::store_transition(*agent, cfg.agent.arrival_repeats, obs.data(), action_f, static_cast<float>(sr.reward),
@@ -298,23 +265,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     rec.wall_time = wall_before + elapsed;
     loop.wall_time = rec.wall_time;
 
-    io::Table& t = ep_table;
-    t.put(0, rec.episode);
-    t.put(1, rec.ret);
-    t.put(2, rec.steps);
-    t.put(3, rec.arrivals);
-    t.put(4, rec.collision);
-    t.put(5, rec.cause);
-    t.put(6, rec.eval);
-    t.put(7, rec.env_steps);
-    t.put(8, rec.updates);
-    t.put(9, rec.wall_time);
-    t.put(10, rec.alpha);
-    t.put(11, rec.mean_q);
-    t.put(12, rec.critic_loss);
-    t.put(13, rec.t_air);
-    t.put(14, rec.t_under);
-    t.end_row();
+    ep_table.append(rec);
     ++loop.episode;
 
     recent.push_back(rec.ret);

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "config/params.hpp"
+#include "experiment/log_tables.hpp"  // EpisodeRecord
 
 namespace huauv {
 
@@ -23,21 +24,6 @@ struct TrainOptions {
   std::string out_dir = "run";
   bool resume = false;
   std::string config_yaml;   // resolved config text, stored in outputs
-};
-
-struct EpisodeRecord {
-  int episode = 0;
-  double ret = 0;
-  int steps = 0;
-  int arrivals = 0;
-  int collision = 0;
-  int eval = 0;
-  std::int64_t env_steps = 0;  // cumulative, training episodes only
-  std::int64_t updates = 0;    // cumulative
-  double wall_time = 0;        // cumulative s (not reproducible)
-  double alpha = 0, mean_q = 0, critic_loss = 0;
-  double t_air = 0, t_under = 0;
-  int cause = 0;
 };
 
 struct TrainProgress {
