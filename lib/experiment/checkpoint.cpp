@@ -1,38 +1,18 @@
 #include "experiment/checkpoint.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "experiment/version.hpp"
+#include "io/atomic_file.hpp"
 
 namespace huauv {
 
 namespace {
 constexpr char kMagic[8] = {'H', 'U', 'A', 'U', 'V', 'C', 'K', 'P'};
 constexpr std::uint32_t kFormat = 1;
-
-void write_file_durable(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write checkpoint " + tmp + ": " + std::strerror(errno));
-  std::size_t off = 0;
-  while (off < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
-    if (n < 0) {
-      ::close(fd);
-      throw std::runtime_error("write failed for " + tmp + ": " + std::strerror(errno));
-    }
-    off += static_cast<std::size_t>(n);
-  }
-  ::fsync(fd);
-  ::close(fd);
-  std::filesystem::rename(tmp, path);
-}
 
 std::vector<std::uint8_t> read_file(const std::string& path) {
   std::error_code ec;
@@ -87,7 +67,8 @@ void save_checkpoint(const std::string& path, const std::string& identity, const
   f.put<std::uint64_t>(p.size());
   f.put_bytes(p.data(), p.size());
   f.put(fnv1a64(p.data(), p.size()));
-  write_file_durable(path, f.bytes());
+  const auto& bytes = f.bytes();
+  io::write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 CheckpointHeader load_checkpoint(const std::string& path, rl::Agent& agent, TrainLoopState& loop) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/stats.hpp"
 #include "config/config.hpp"
 #include "experiment/version.hpp"
 #include "experiment/log_tables.hpp"
@@ -43,20 +44,6 @@ TrajectoryRow trajectory_row(int trial, int step, const NavEnv& env, const Eigen
   row.distance = env.distance_to_target();
   row.reward = reward;
   return row;
-}
-
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / v.size();
-}
-// Population std (numpy's default), as the paper's "mean ± std over 100 trials".
-double stdev(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  const double m = mean(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / v.size());
 }
 
 }  // namespace
@@ -115,11 +102,12 @@ EvalSummary summarize(const std::vector<TrialResult>& res, int requested) {
     s.timeouts += r.outcome == Outcome::timeout;
   }
   s.success_pct = res.empty() ? 0.0 : 100.0 * ok / res.size();
-  s.t_air_mean = mean(ta);
-  s.t_air_std = stdev(ta);
-  s.t_under_mean = mean(tu);
-  s.t_under_std = stdev(tu);
-  s.steps_mean = mean(st);
+  const MeanStd air = mean_std(ta, 0.0), under = mean_std(tu, 0.0);
+  s.t_air_mean = air.mean;
+  s.t_air_std = air.std;
+  s.t_under_mean = under.mean;
+  s.t_under_std = under.std;
+  s.steps_mean = mean(st, 0.0);
   return s;
 }
 

@@ -11,9 +11,11 @@
 #include <map>
 #include <sstream>
 
+#include "common/stats.hpp"
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
 #include "experiment/version.hpp"
+#include "io/atomic_file.hpp"
 #include "io/h5_output.hpp"
 
 namespace huauv {
@@ -46,18 +48,6 @@ struct Replicate {
   std::string policy;  // the eval file's `policy` attribute (files older than it: deterministic)
 };
 
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? NAN : s / v.size();
-}
-double sd(const std::vector<double>& v) {  // population std over trials (the paper's "±")
-  if (v.empty()) return NAN;
-  const double m = mean(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / v.size());
-}
 // Half-width of the 95 % confidence interval of a mean over k replicates (Student t).
 double ci95(const std::vector<double>& v) {
   const std::size_t k = v.size();
@@ -65,7 +55,7 @@ double ci95(const std::vector<double>& v) {
   static const double t975[] = {0, 12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
                                 2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086};
   const double t = k - 1 <= 20 ? t975[k - 1] : 1.96;
-  const double m = mean(v);
+  const double m = mean(v, NAN);
   double s = 0;
   for (double x : v) s += (x - m) * (x - m);
   return t * std::sqrt(s / (k - 1)) / std::sqrt(static_cast<double>(k));
@@ -124,11 +114,12 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     Replicate rep;
     rep.file = fs::path(f).filename().string();
     const auto ta = r.read_f64("/eval/t_air"), tu = r.read_f64("/eval/t_under"), su = r.read_f64("/eval/success");
-    rep.t_air_mean = mean(ta);
-    rep.t_air_sd = sd(ta);
-    rep.t_under_mean = mean(tu);
-    rep.t_under_sd = sd(tu);
-    rep.success = 100.0 * mean(su);
+    const MeanStd air = mean_std(ta, NAN), under = mean_std(tu, NAN);
+    rep.t_air_mean = air.mean;
+    rep.t_air_sd = air.std;
+    rep.t_under_mean = under.mean;
+    rep.t_under_sd = under.std;
+    rep.success = 100.0 * mean(su, NAN);
     rep.trials = static_cast<int>(su.size());
     rep.complete = r.get_attr_int("/", "complete") == 1;
     rep.policy = r.has_attr("/", "policy") ? r.get_attr_string("/", "policy") : method == "LEE" ? "lee" : "deterministic";
@@ -191,13 +182,13 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
         csv_vals = fmt("%.4f,%.4f", r.t_air_mean, r.t_air_sd) + "," + fmt("%.4f,%.4f", r.t_under_mean, r.t_under_sd) + "," +
                    fmt("%.2f", r.success) + ",," + std::to_string(seeds) + "," + std::to_string(trials);
       } else {
-        cell_air = fmt("%.2f ± %.2f", mean(ta), ci95(ta));
-        cell_under = fmt("%.2f ± %.2f", mean(tu), ci95(tu));
-        cell_success = fmt("%.1f ± %.1f", mean(su), ci95(su));
-        csv_vals = fmt("%.4f,%.4f", mean(ta), ci95(ta)) + "," + fmt("%.4f,%.4f", mean(tu), ci95(tu)) + "," +
-                   fmt("%.2f,%.2f", mean(su), ci95(su)) + "," + std::to_string(seeds) + "," + std::to_string(trials);
+        cell_air = fmt("%.2f ± %.2f", mean(ta, NAN), ci95(ta));
+        cell_under = fmt("%.2f ± %.2f", mean(tu, NAN), ci95(tu));
+        cell_success = fmt("%.1f ± %.1f", mean(su, NAN), ci95(su));
+        csv_vals = fmt("%.4f,%.4f", mean(ta, NAN), ci95(ta)) + "," + fmt("%.4f,%.4f", mean(tu, NAN), ci95(tu)) + "," +
+                   fmt("%.2f,%.2f", mean(su, NAN), ci95(su)) + "," + std::to_string(seeds) + "," + std::to_string(trials);
       }
-      diff = fmt("%+.0f", mean(su) - p.success);
+      diff = fmt("%+.0f", mean(su, NAN) - p.success);
     }
     md << "| " << p.env << " | " << test << " | " << cell_air << " | " << cell_under << " | " << cell_success << " | "
        << fmt("%.2f ± %.2f", p.t_air, p.t_air_sd) << " | " << fmt("%.2f ± %.2f", p.t_under, p.t_under_sd) << " | "
@@ -205,7 +196,7 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     const double ours_success = it != rows.end() ? [&] {
       std::vector<double> su;
       for (const auto& r : it->second) su.push_back(r.success);
-      return mean(su);
+      return mean(su, NAN);
     }() : NAN;
     csv << p.env << "," << p.direction << "," << p.method << "," << csv_vals << "," << fmt("%.2f,%.2f", p.t_air, p.t_air_sd)
         << "," << fmt("%.2f,%.2f", p.t_under, p.t_under_sd) << "," << fmt("%.0f", p.success) << ","
@@ -285,12 +276,8 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     }
   }
 
-  auto write = [&](const fs::path& p, const std::string& text) {
-    std::ofstream f(p.string() + ".tmp");
-    f << text;
-    f.close();
-    fs::rename(p.string() + ".tmp", p);
-  };
+  auto write = [&](const fs::path& p, const std::string& text) { io::write_file_atomic(p.string(), text); };
+
   write(dir / "table2.md", md.str() + "\n" + prov.str());
   write(dir / "table2.csv", csv.str());
   write(dir / "table2_seeds.csv", per_csv.str());

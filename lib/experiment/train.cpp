@@ -11,6 +11,7 @@
 #include "env/nav_env.hpp"
 #include "experiment/checkpoint.hpp"
 #include "experiment/version.hpp"
+#include "io/atomic_file.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
 
@@ -50,17 +51,6 @@ bool resume_config_matches(const std::string& stored, const ExperimentConfig& cf
 }
 
 namespace {
-
-void write_text_atomic(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
-    f << text;
-    if (!f) throw std::runtime_error("write failed: " + tmp.string());
-  }
-  fs::rename(tmp, p);
-}
 
 // True when DIR/train.h5 opens and is marked complete with exactly `episodes` rows.
 bool finished_log_intact(const fs::path& h5_file, int episodes) {
@@ -126,7 +116,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     } catch (const io::IoError& e) {
       if (!fs::exists(h5_snapshot)) throw std::runtime_error("--resume: " + std::string(e.what()) + " and no snapshot exists");
       file.reset();
-      fs::copy_file(h5_snapshot, h5_file, fs::copy_options::overwrite_existing);
+      io::copy_file_atomic(h5_snapshot.string(), h5_file.string());
       ep_ptr = &open_log();
     }
     io::Table& ep = *ep_ptr;
@@ -162,10 +152,10 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     std::ifstream in(cfg_copy, std::ios::binary);
     std::ostringstream old;
     old << in.rdbuf();
-    write_text_atomic(cfg_copy, old.str() + "# resumed at episode " + std::to_string(loop.episode) + " by huauv " +
+    io::write_file_atomic(cfg_copy.string(), old.str() + "# resumed at episode " + std::to_string(loop.episode) + " by huauv " +
                                     version_string() + "\n");
   } else {
-    write_text_atomic(cfg_copy, "# huauv " + version_string() + "\n" + opt.config_yaml);
+    io::write_file_atomic(cfg_copy.string(), "# huauv " + version_string() + "\n" + opt.config_yaml);
   }
   file->set_attr("/", "episodes_requested", opt.episodes);
   io::TableOf<EpisodeRecord> ep_table(*file, "/episodes");
@@ -183,9 +173,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     if (keep_due()) {
       const fs::path kept = kept_checkpoint_path(opt.out_dir, loop.episode);
       fs::create_directories(kept.parent_path());
-      const fs::path tmp = kept.string() + ".tmp";
-      fs::copy_file(ckpt_file, tmp, fs::copy_options::overwrite_existing);
-      fs::rename(tmp, kept);
+      io::copy_file_atomic(ckpt_file, kept.string());
     }
   };
 
