@@ -19,8 +19,8 @@ using namespace detail;
 
 namespace {
 constexpr std::int64_t kFormatVersion = 1;
-Plist file_access_plist() {
-  Plist fapl(H5Pcreate(H5P_FILE_ACCESS));
+Plist file_access_plist(FileState& f) {
+  Plist fapl(guarded_fapl(&f.guard, &f.driver));
   // STRONG: H5Fclose really closes the file (needed before rename/unlink).
   if (!fapl.ok() || H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG) < 0)
     fail("cannot create file access property list");
@@ -38,6 +38,36 @@ std::string dir_problem(const std::string& file) {
   return "";
 }
 }  // namespace
+
+void detail::FileState::close_discarding() noexcept {
+  if (fid < 0) return;
+  ErrGuard g;
+  guard.discard = true;
+  release_tables();
+  H5Fclose(std::exchange(fid, -1));
+  H5Eclear2(H5E_DEFAULT);
+  release_guarded_driver(std::exchange(driver, -1));
+}
+
+void detail::FileState::close_file() {
+  ErrGuard g;
+  if (!broken && (H5Fflush(fid, H5F_SCOPE_LOCAL) < 0 || guard.error != 0)) {
+    broken = true;
+    const std::string d = h5_detail();
+    close_discarding();
+    if (guard.error != 0) throw IoError("cannot write " + path + ": " + std::strerror(guard.error));
+    throw IoError("cannot flush " + path + (d.empty() ? "" : " (HDF5: " + d + ")"));
+  }
+  if (broken) {
+    close_discarding();
+    throw IoError("cannot close " + path + ": an earlier write failed");
+  }
+  release_tables();
+  const herr_t rc = H5Fclose(std::exchange(fid, -1));
+  release_guarded_driver(std::exchange(driver, -1));
+  if (rc < 0) fail("cannot close " + path);
+  check_io();  // the last writes, made while closing
+}
 
 H5Output H5Output::create(const std::string& final_path) {
   ErrGuard g;
@@ -57,9 +87,14 @@ H5Output H5Output::create(const std::string& final_path) {
   if (!fcpl.ok() ||
       H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0)
     fail("cannot create file creation property list");
-  Plist fapl = file_access_plist();
+  Plist fapl = file_access_plist(f);
   f.fid = H5Fcreate(f.path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
-  if (f.fid < 0) fail("cannot create " + f.path);
+  if (f.fid < 0) {
+    const std::string d = h5_detail();
+    std::error_code ignore;
+    fs::remove(f.path, ignore);  // HDF5 may have created it before failing
+    throw IoError("cannot create " + f.path + (d.empty() ? "" : " (HDF5: " + d + ")"));
+  }
   out.set_attr_int("/", "complete", 0);
   out.set_attr_int("/", "io_format_version", kFormatVersion);
   f.h5flush();
@@ -75,7 +110,7 @@ H5Output H5Output::open_append(const std::string& path) {
   f.create_mode = false;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError("cannot open " + path + " for append: no such file");
-  Plist fapl = file_access_plist();
+  Plist fapl = file_access_plist(f);
   f.fid = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
   if (f.fid < 0) fail("cannot open " + path + " for append");
   out.set_attr_int("/", "complete", 0);
@@ -121,6 +156,7 @@ Table& H5Output::table(const std::string& group_path, const std::vector<Column>&
   std::unique_ptr<Table> t(new Table(f_.get(), p, cols));
   bool created = false;
   f_->open_table(*t, &created);
+  f_->check_io();
   return *f_->tables.emplace(p, std::move(t)).first->second;
 }
 
@@ -140,6 +176,7 @@ void H5Output::set_attr(const std::string& obj, const std::string& name, const s
   HUAUV_ATTR_PROLOGUE("set_attr");
   Obj o = open_object(f_->fid, f_->path, obj, true);
   write_attr_string(o.get(), name, v, attr_where(f_->path, obj, name));
+  f_->check_io();
 }
 void H5Output::set_attr(const std::string& obj, const std::string& name, const char* v) {
   set_attr(obj, name, std::string(v ? v : ""));
@@ -149,6 +186,7 @@ void H5Output::set_attr(const std::string& obj, const std::string& name, double 
   Obj o = open_object(f_->fid, f_->path, obj, true);
   write_attr_num(o.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, 1, true,
                  attr_where(f_->path, obj, name));
+  f_->check_io();
 }
 void H5Output::set_attr(const std::string& obj, const std::string& name,
                         const std::vector<double>& v) {
@@ -156,12 +194,14 @@ void H5Output::set_attr(const std::string& obj, const std::string& name,
   Obj o = open_object(f_->fid, f_->path, obj, true);
   write_attr_num(o.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size(), false,
                  attr_where(f_->path, obj, name));
+  f_->check_io();
 }
 void H5Output::set_attr_int(const std::string& obj, const std::string& name, std::int64_t v) {
   HUAUV_ATTR_PROLOGUE("set_attr");
   Obj o = open_object(f_->fid, f_->path, obj, true);
   write_attr_num(o.get(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, &v, 1, true,
                  attr_where(f_->path, obj, name));
+  f_->check_io();
 }
 bool H5Output::has_attr(const std::string& obj, const std::string& name) const {
   HUAUV_ATTR_PROLOGUE("has_attr");
@@ -212,11 +252,24 @@ void H5Output::commit(bool complete) {
   if (!f_) throw IoError("commit(): output is not open");
   f_->check_usable("commit()");
   ErrGuard g;
-  for (auto& [k, t] : f_->tables) t->write_buffered();
-  set_attr_int("/", "complete", complete ? 1 : 0);
-  f_->close_file();
+  try {
+    for (auto& [k, t] : f_->tables) t->write_buffered();
+    set_attr_int("/", "complete", complete ? 1 : 0);
+    f_->close_file();
+  } catch (...) {
+    // Nothing reaches the final path: a .partial is deleted, an appended file keeps its last
+    // completed write.
+    abandon();
+    throw;
+  }
   if (!f_->create_mode) return;
-  fsync_path(f_->path, false);  // a failure shows in the close above or the rename below
+  f_->committed = true;
+  if (!fsync_path(f_->path, false)) {
+    const std::string e = std::strerror(errno);
+    std::error_code ignore;
+    fs::remove(f_->path, ignore);
+    throw IoError("cannot fsync " + f_->path + ": " + e + " (removed; " + f_->final_path + " is unchanged)");
+  }
   std::error_code ec;
   fs::rename(f_->path, f_->final_path, ec);
   if (ec)
@@ -231,21 +284,34 @@ void H5Output::close() {
     throw IoError("close(): " + f_->path + " was made by create(); use commit() or abandon()");
   f_->check_usable("close()");
   ErrGuard g;
-  for (auto& [k, t] : f_->tables) t->write_buffered();
-  f_->close_file();
+  try {
+    for (auto& [k, t] : f_->tables) t->write_buffered();
+    f_->close_file();
+  } catch (...) {
+    abandon();
+    throw;
+  }
 }
 
 void H5Output::abandon() noexcept {
-  if (!f_ || !f_->open()) return;
+  if (!f_) return;
   ErrGuard g;
-  f_->release_tables();
-  hid_t fid = std::exchange(f_->fid, -1);
-  H5Fclose(fid);
-  H5Eclear2(H5E_DEFAULT);
-  if (f_->create_mode) {
+  if (f_->open()) {
+    // A .partial is deleted anyway, and a failed file cannot take more writes: close either
+    // without writing. An intact appended file is flushed (its rows stay) and closed.
+    if (f_->create_mode || f_->broken || H5Fflush(f_->fid, H5F_SCOPE_LOCAL) < 0 || f_->guard.error != 0) {
+      f_->close_discarding();
+    } else {
+      f_->release_tables();
+      if (H5Fclose(std::exchange(f_->fid, -1)) < 0) H5Eclear2(H5E_DEFAULT);
+      release_guarded_driver(std::exchange(f_->driver, -1));
+    }
+  }
+  if (f_->create_mode && !f_->committed) {
     std::error_code ec;
     fs::remove(f_->path, ec);
   }
+  f_->committed = true;  // once: a later file at the same path is not ours
 }
 
 }  // namespace huauv::io

@@ -197,6 +197,7 @@ void Table::write_buffered() {
                    static_cast<size_t>(s.row_bytes));
   persisted_ = total;
   buffered_ = 0;
+  file_->check_io();
 }
 
 void Table::flush() {
@@ -226,6 +227,7 @@ void Table::truncate(std::int64_t n) {
     }
   }
   persisted_ = n;
+  file_->check_io();
   file_->h5flush();
 }
 
