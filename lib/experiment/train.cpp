@@ -1,17 +1,15 @@
 #include "experiment/train.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/checkpoint.hpp"
-#include "experiment/version.hpp"
-#include "io/atomic_file.hpp"
+#include "experiment/train_run.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
 
@@ -71,212 +69,171 @@ std::string kept_checkpoint_path(const std::string& out_dir, int episode) {
   return (fs::path(out_dir) / "checkpoints" / name).string();
 }
 
+namespace {
+
+// Moving average of the last 100 returns and throughput, for the progress callback.
+class ProgressMeter {
+ public:
+  ProgressMeter(const TrainLoopState& loop, int episodes)
+      : t0_(std::chrono::steady_clock::now()),
+        wall_before_(loop.wall_time),
+        steps_before_(loop.env_steps),
+        updates_before_(loop.updates),
+        start_episode_(loop.episode),
+        episodes_(episodes) {}
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  double wall_time(double elapsed) const { return wall_before_ + elapsed; }
+  TrainProgress update(const TrainLoopState& loop, const EpisodeRecord& rec, double elapsed) {
+    recent_.push_back(rec.ret);
+    if (recent_.size() > 100) recent_.pop_front();
+    TrainProgress p;
+    p.episode = loop.episode;
+    p.episodes = episodes_;
+    double s = 0;
+    for (double r : recent_) s += r;
+    p.avg_return = s / recent_.size();
+    p.env_steps_per_s = elapsed > 0 ? (loop.env_steps - steps_before_) / elapsed : 0;
+    p.updates_per_s = elapsed > 0 ? (loop.updates - updates_before_) / elapsed : 0;
+    p.eta_s = elapsed / std::max(1, loop.episode - start_episode_) * (episodes_ - loop.episode);
+    p.last = &rec;
+    return p;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+  double wall_before_;
+  std::int64_t steps_before_, updates_before_;
+  int start_episode_, episodes_;
+  std::deque<double> recent_;
+};
+
+// One episode of the SPEC §5 protocol: act, step, log the step, store the transition and
+// update (training episodes only). Returns the episode's record without the wall time.
+EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEnv& env, rl::Agent& agent,
+                          TrainLoopState& loop, TrainLog& log) {
+  const int e = loop.episode;
+  const bool is_eval = cfg.train.eval_every > 0 && (e + 1) % cfg.train.eval_every == 0;
+  env.reset_training(Rng::derive(seed, kEpisodeSeedStream + static_cast<std::uint64_t>(e) * 16),
+                     static_cast<std::uint64_t>(e));
+  EpisodeRecord rec;
+  rec.episode = e;
+  rec.eval = is_eval;
+  double q_sum = 0, loss_sum = 0;
+  int n_upd = 0;
+  Observation obs;
+  float action_f[kActDim];
+  while (true) {
+    obs = env.observation();
+    agent.act(obs.data(), action_f, !is_eval);
+    const Eigen::Vector3d action(action_f[0], action_f[1], action_f[2]);
+    const StepResult sr = env.step(action);
+    rec.ret += sr.reward;
+    rec.arrivals += sr.arrived;
+    if (log.logs_steps()) {
+      StepRow row;
+      row.episode = e;
+      row.step = env.episode().step;
+      std::copy_n(env.vehicle().position.data(), 3, row.position.begin());
+      std::copy_n(action_f, 3, row.action.begin());
+      std::copy_n(env.episode().target.data(), 3, row.target.begin());
+      row.reward = sr.reward;
+      log.append(row);
+    }
+    if (!is_eval) {
+      rl::store_transition(agent, cfg.agent.arrival_repeats, obs.data(), action_f, static_cast<float>(sr.reward),
+                           env.observation().data(), sr.arrived, sr.collision);
+      ++loop.env_steps;
+      loop.update_credit += cfg.agent.updates_per_step;
+      while (loop.update_credit >= 1.0) {
+        loop.update_credit -= 1.0;
+        const rl::UpdateStats u = agent.update();
+        if (u.updated) {
+          ++loop.updates;
+          ++n_upd;
+          q_sum += u.mean_q;
+          loss_sum += u.critic_loss;
+        }
+      }
+    }
+    if (sr.done()) {
+      rec.collision = sr.collision;
+      rec.cause = static_cast<int>(sr.cause);
+      break;
+    }
+  }
+  if (!is_eval) agent.end_episode();
+  rec.steps = env.episode().step;
+  rec.t_air = env.episode().t_air;
+  rec.t_under = env.episode().t_under;
+  rec.env_steps = loop.env_steps;
+  rec.updates = loop.updates;
+  rec.alpha = agent.alpha();
+  rec.mean_q = n_upd ? q_sum / n_upd : 0.0;
+  rec.critic_loss = n_upd ? loss_sum / n_upd : 0.0;
+  return rec;
+}
+
+}  // namespace
+
 TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt, const std::atomic<bool>& stop,
                          const std::function<void(const TrainProgress&)>& progress) {
   if (cfg_in.method == Method::lee) throw std::invalid_argument("train: method lee has nothing to train; use `huauv eval`");
   ExperimentConfig cfg = cfg_in;
   cfg.train.episodes = opt.episodes;
   cfg.seed = opt.seed;
-  const fs::path dir(opt.out_dir);
-  const std::string ckpt_file = checkpoint_path(opt.out_dir);
-  const fs::path h5_file = dir / "train.h5";
-  const fs::path h5_snapshot = dir / "train.snapshot.h5";  // consistent copy at each checkpoint
-  const std::string identity = config_identity(cfg);
+  const RunPaths paths(opt.out_dir);
+  const CheckpointCadence cadence(paths, cfg.train, config_identity(cfg));
 
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, 1));
   TrainLoopState loop;
-  std::optional<io::H5Output> file;
-
+  std::optional<TrainLog> log;
   if (opt.resume) {
-    if (!fs::exists(ckpt_file))
-      throw std::runtime_error("--resume: no checkpoint at " + ckpt_file + " (start without --resume)");
-    const CheckpointHeader h = load_checkpoint(ckpt_file, *agent, loop);
+    if (!fs::exists(paths.checkpoint))
+      throw std::runtime_error("--resume: no checkpoint at " + paths.checkpoint + " (start without --resume)");
+    const CheckpointHeader h = load_checkpoint(paths.checkpoint, *agent, loop);
     if (!resume_config_matches(h.config_identity, cfg))
-      throw std::runtime_error("--resume: " + ckpt_file +
+      throw std::runtime_error("--resume: " + paths.checkpoint +
                                " was written with a different config or seed; refusing to mix runs "
                                "(only train.episodes / --episodes may change)");
     // A finished run with an intact log is left exactly as it is (files, and the record of
     // the binary that trained it), so rerunning a batch script is a no-op.
-    if (loop.episode >= opt.episodes && finished_log_intact(h5_file, loop.episode)) {
+    if (loop.episode >= opt.episodes && finished_log_intact(paths.h5, loop.episode)) {
       TrainResult done;
       done.episodes_done = loop.episode;
-      done.checkpoint = ckpt_file;
+      done.checkpoint = paths.checkpoint;
       return done;
     }
-    // A kill during a flush can damage train.h5; the snapshot taken with the checkpoint is
-    // then the consistent copy to continue from.
-    auto open_log = [&]() -> io::Table& {
-      file.emplace(io::H5Output::open_append(h5_file.string()));
-      return file->table("/episodes", io::columns_of<EpisodeRecord>());
-    };
-    io::Table* ep_ptr = nullptr;
-    try {
-      if (!fs::exists(h5_file)) throw io::IoError(h5_file.string() + " is missing");
-      ep_ptr = &open_log();
-    } catch (const io::IoError& e) {
-      if (!fs::exists(h5_snapshot)) throw std::runtime_error("--resume: " + std::string(e.what()) + " and no snapshot exists");
-      file.reset();
-      io::copy_file_atomic(h5_snapshot.string(), h5_file.string());
-      ep_ptr = &open_log();
-    }
-    io::Table& ep = *ep_ptr;
-    if (ep.rows() < loop.episode)
-      throw std::runtime_error("--resume: " + h5_file.string() + " holds " + std::to_string(ep.rows()) +
-                               " episodes but the checkpoint is at " + std::to_string(loop.episode));
-    ep.truncate(loop.episode);
-    if (cfg.train.log_steps) file->table("/steps", io::columns_of<StepRow>()).truncate(loop.step_rows);
+    log.emplace(TrainLog::reopen(paths, cfg, loop));
   } else {
-    if (fs::exists(ckpt_file))
-      throw std::runtime_error(opt.out_dir + " already holds a training run (" + ckpt_file +
+    if (fs::exists(paths.checkpoint))
+      throw std::runtime_error(opt.out_dir + " already holds a training run (" + paths.checkpoint +
                                "); pass --resume to continue it or choose another --out");
-    fs::create_directories(dir);
-    file.emplace(io::H5Output::create(h5_file.string()));
-    // create() writes a .partial; training logs live in place so that a resume can append.
-    file->set_attr("/", "kind", "train");
-    file->set_attr("/", "config", opt.config_yaml);
-    file->set_attr("/", "seed", opt.seed);
-    file->set_attr("/", "version", version_string());
-    file->set_attr("/", "git_commit", git_commit());
-    file->set_attr("/", "method", method_name(cfg.method));
-    file->set_attr("/", "scenario", cfg.scenario.name);
-    file->table("/episodes", io::columns_of<EpisodeRecord>());
-    if (cfg.train.log_steps) file->table("/steps", io::columns_of<StepRow>());
-    file->commit(false);
-    file.emplace(io::H5Output::open_append(h5_file.string()));
-    file->table("/episodes", io::columns_of<EpisodeRecord>());
+    log.emplace(TrainLog::create(paths, cfg, opt));
   }
-  // The resolved config with the binary that started the run; a resume adds a line naming its
-  // own binary, so a run continued by a newer build says so.
-  const fs::path cfg_copy = dir / "config.yaml";
-  if (opt.resume && fs::exists(cfg_copy)) {
-    std::ifstream in(cfg_copy, std::ios::binary);
-    std::ostringstream old;
-    old << in.rdbuf();
-    io::write_file_atomic(cfg_copy.string(), old.str() + "# resumed at episode " + std::to_string(loop.episode) + " by huauv " +
-                                    version_string() + "\n");
-  } else {
-    io::write_file_atomic(cfg_copy.string(), "# huauv " + version_string() + "\n" + opt.config_yaml);
-  }
-  file->set_attr("/", "episodes_requested", opt.episodes);
-  io::TableOf<EpisodeRecord> ep_table(*file, "/episodes");
-  std::optional<io::TableOf<StepRow>> step_table;
-  if (cfg.train.log_steps) step_table.emplace(*file, "/steps");
-
-  const int keep_every = cfg.train.keep_checkpoints_every;
-  auto keep_due = [&]() { return keep_every > 0 && loop.episode % keep_every == 0; };
-  // A kept copy is a byte copy of the checkpoint taken with its train.snapshot.h5.
-  auto save = [&]() {
-    file->set_attr("/", "episodes_completed", loop.episode);
-    loop.step_rows = step_table ? step_table->rows() : 0;
-    file->snapshot(h5_snapshot.string());  // flushes, then copies
-    save_checkpoint(ckpt_file, identity, *agent, loop);
-    if (keep_due()) {
-      const fs::path kept = kept_checkpoint_path(opt.out_dir, loop.episode);
-      fs::create_directories(kept.parent_path());
-      io::copy_file_atomic(ckpt_file, kept.string());
-    }
-  };
+  write_config_copy(paths, opt, loop.episode);
+  log->file().set_attr("/", "episodes_requested", opt.episodes);
 
   NavEnv env(cfg);
-  std::deque<double> recent;
-  const auto t0 = std::chrono::steady_clock::now();
-  const double wall_before = loop.wall_time;
-  const std::int64_t steps_before = loop.env_steps, updates_before = loop.updates;
-  const int start_episode = loop.episode;
+  ProgressMeter meter(loop, opt.episodes);
   TrainResult result;
-  Observation obs;
-  float action_f[kActDim];
-
   while (loop.episode < opt.episodes) {
     if (stop.load()) {
       result.interrupted = true;
       break;
     }
-    const int e = loop.episode;
-    const bool is_eval = cfg.train.eval_every > 0 && (e + 1) % cfg.train.eval_every == 0;
-    env.reset_training(Rng::derive(opt.seed, kEpisodeSeedStream + static_cast<std::uint64_t>(e) * 16),
-                       static_cast<std::uint64_t>(e));
-    EpisodeRecord rec;
-    rec.episode = e;
-    rec.eval = is_eval;
-    double q_sum = 0, loss_sum = 0;
-    int n_upd = 0;
-    while (true) {
-      obs = env.observation();
-      agent->act(obs.data(), action_f, !is_eval);
-      const Eigen::Vector3d action(action_f[0], action_f[1], action_f[2]);
-      const StepResult sr = env.step(action);
-      rec.ret += sr.reward;
-      rec.arrivals += sr.arrived;
-      if (step_table) {
-        StepRow row;
-        row.episode = e;
-        row.step = env.episode().step;
-        std::copy_n(env.vehicle().position.data(), 3, row.position.begin());
-        std::copy_n(action_f, 3, row.action.begin());
-        std::copy_n(env.episode().target.data(), 3, row.target.begin());
-        row.reward = sr.reward;
-        step_table->append(row);
-      }
-      if (!is_eval) {
-        rl::store_transition(*agent, cfg.agent.arrival_repeats, obs.data(), action_f, static_cast<float>(sr.reward),
-                             env.observation().data(), sr.arrived, sr.collision);
-        ++loop.env_steps;
-        loop.update_credit += cfg.agent.updates_per_step;
-        while (loop.update_credit >= 1.0) {
-          loop.update_credit -= 1.0;
-          const rl::UpdateStats u = agent->update();
-          if (u.updated) {
-            ++loop.updates;
-            ++n_upd;
-            q_sum += u.mean_q;
-            loss_sum += u.critic_loss;
-          }
-        }
-      }
-      if (sr.done()) {
-        rec.collision = sr.collision;
-        rec.cause = static_cast<int>(sr.cause);
-        break;
-      }
-    }
-    if (!is_eval) agent->end_episode();
-    rec.steps = env.episode().step;
-    rec.t_air = env.episode().t_air;
-    rec.t_under = env.episode().t_under;
-    rec.env_steps = loop.env_steps;
-    rec.updates = loop.updates;
-    rec.alpha = agent->alpha();
-    rec.mean_q = n_upd ? q_sum / n_upd : 0.0;
-    rec.critic_loss = n_upd ? loss_sum / n_upd : 0.0;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rec.wall_time = wall_before + elapsed;
+    EpisodeRecord rec = run_episode(cfg, opt.seed, env, *agent, loop, *log);
+    const double elapsed = meter.elapsed();
+    rec.wall_time = meter.wall_time(elapsed);
     loop.wall_time = rec.wall_time;
-
-    ep_table.append(rec);
+    log->append(rec);
     ++loop.episode;
-
-    recent.push_back(rec.ret);
-    if (recent.size() > 100) recent.pop_front();
-    if (progress) {
-      TrainProgress p;
-      p.episode = loop.episode;
-      p.episodes = opt.episodes;
-      double s = 0;
-      for (double r : recent) s += r;
-      p.avg_return = s / recent.size();
-      p.env_steps_per_s = elapsed > 0 ? (loop.env_steps - steps_before) / elapsed : 0;
-      p.updates_per_s = elapsed > 0 ? (loop.updates - updates_before) / elapsed : 0;
-      p.eta_s = elapsed / std::max(1, loop.episode - start_episode) * (opt.episodes - loop.episode);
-      p.last = &rec;
-      progress(p);
-    }
-    if (loop.episode < opt.episodes && (loop.episode % cfg.train.checkpoint_every == 0 || keep_due())) save();
+    if (progress) progress(meter.update(loop, rec, elapsed));
+    if (cadence.due(loop.episode, opt.episodes)) cadence.save(*log, *agent, loop);
   }
-  save();
-  file->commit(loop.episode >= opt.episodes);
+  cadence.save(*log, *agent, loop);
+  log->file().commit(loop.episode >= opt.episodes);
   result.episodes_done = loop.episode;
-  result.checkpoint = ckpt_file;
+  result.checkpoint = paths.checkpoint;
   return result;
 }
 
