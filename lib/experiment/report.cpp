@@ -1,19 +1,18 @@
 // `huauv report RUN_DIR`: Table II from the eval HDF5 files of a run directory, beside the
 // paper's values (SPEC §7), plus a provenance block. Files: RUN_DIR/eval/*.h5 (any name; each
 // file is one replicate of its (env, direction, method) row), RUN_DIR/train/*/train.h5.
+// Reading: report_read.cpp; aggregating and formatting: report_table.cpp; here the provenance
+// and the files.
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
-#include "common/stats.hpp"
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
+#include "experiment/report.hpp"
 #include "experiment/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/h5_output.hpp"
@@ -23,56 +22,6 @@ namespace huauv {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct PaperRow {
-  int env;
-  const char* direction;  // "Air-Water" / "Water-Air"
-  const char* method;     // "DDPG", "SAC", "LEE"
-  double t_air, t_air_sd, t_under, t_under_sd, success;
-};
-// SPEC §7 (the paper's Table II), in its row order.
-const PaperRow kPaper[] = {
-    {1, "Air-Water", "DDPG", 15.29, 2.40, 33.05, 10.91, 96}, {1, "Air-Water", "SAC", 39.81, 23.16, 23.64, 19.63, 72},
-    {1, "Air-Water", "LEE", 3.73, 0.42, 39.21, 2.94, 100},   {1, "Water-Air", "DDPG", 18.78, 1.21, 6.10, 0.17, 97},
-    {1, "Water-Air", "SAC", 33.98, 26.15, 17.36, 12.87, 75}, {1, "Water-Air", "LEE", 25.50, 0.27, 2.65, 0.15, 100},
-    {2, "Air-Water", "DDPG", 20.06, 13.92, 59.83, 22.49, 54}, {2, "Air-Water", "SAC", 60.88, 30.25, 17.38, 16.10, 37},
-    {2, "Air-Water", "LEE", 6.77, 0.32, 0.90, 0.17, 0},      {2, "Water-Air", "DDPG", 53.56, 31.28, 5.98, 1.31, 57},
-    {2, "Water-Air", "SAC", 29.98, 14.48, 6.61, 0.82, 71},   {2, "Water-Air", "LEE", 10.89, 1.28, 3.64, 0.58, 0},
-};
-
-struct Replicate {
-  std::string file;
-  double t_air_mean, t_air_sd, t_under_mean, t_under_sd, success;
-  int trials;
-  bool complete;
-  std::string policy;  // the eval file's `policy` attribute (files older than it: deterministic)
-};
-
-// Half-width of the 95 % confidence interval of a mean over k replicates (Student t).
-double ci95(const std::vector<double>& v) {
-  const std::size_t k = v.size();
-  if (k < 2) return NAN;
-  static const double t975[] = {0, 12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086};
-  const double t = k - 1 <= 20 ? t975[k - 1] : 1.96;
-  const double m = mean(v, NAN);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return t * std::sqrt(s / (k - 1)) / std::sqrt(static_cast<double>(k));
-}
-
-std::string method_label(const std::string& m) {
-  if (m == "ddpg") return "DDPG";
-  if (m == "sac") return "SAC";
-  if (m == "td3") return "TD3";
-  return "LEE";
-}
-
-std::string fmt(const char* f, double a, double b = 0) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
 
 std::string machine_description() {
   std::string model = "unknown CPU";
@@ -88,143 +37,10 @@ std::string machine_description() {
   return model + ", " + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " cores, host " + host;
 }
 
-}  // namespace
-
-int run_report_command(const std::string& run_dir, std::ostream& out) {
-  const fs::path dir(run_dir);
-  const fs::path eval_dir = dir / "eval";
-  if (!fs::is_directory(eval_dir)) throw UsageError(run_dir + ": no eval/ directory with HDF5 files to report");
-  using Key = std::tuple<int, std::string, std::string>;  // env, direction, method label
-  std::map<Key, std::vector<Replicate>> rows;
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(eval_dir))
-    if (e.path().extension() == ".h5") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  std::map<std::string, std::string> configs;  // file -> config
-  std::vector<std::pair<std::string, std::string>> non_spec;  // (file, policy) outside SPEC §5
-  for (const auto& f : files) {
-    io::H5Reader r(f);
-    if (!r.has_attr("/", "kind") || r.get_attr_string("/", "kind") != "eval") continue;
-    const std::string scen = r.get_attr_string("/", "scenario");
-    const int env = scen == "env2" ? 2 : (scen == "env1" ? 1 : 0);
-    if (env == 0) continue;
-    const auto start = r.get_attr_doubles("/", "start");
-    const std::string direction = start.size() == 3 && start[2] > 0 ? "Air-Water" : "Water-Air";
-    const std::string method = method_label(r.get_attr_string("/", "method"));
-    Replicate rep;
-    rep.file = fs::path(f).filename().string();
-    const auto ta = r.read_f64("/eval/t_air"), tu = r.read_f64("/eval/t_under"), su = r.read_f64("/eval/success");
-    const MeanStd air = mean_std(ta, NAN), under = mean_std(tu, NAN);
-    rep.t_air_mean = air.mean;
-    rep.t_air_sd = air.std;
-    rep.t_under_mean = under.mean;
-    rep.t_under_sd = under.std;
-    rep.success = 100.0 * mean(su, NAN);
-    rep.trials = static_cast<int>(su.size());
-    rep.complete = r.get_attr_int("/", "complete") == 1;
-    rep.policy = r.has_attr("/", "policy") ? r.get_attr_string("/", "policy") : method == "LEE" ? "lee" : "deterministic";
-    if (rep.policy != "deterministic" && rep.policy != "lee") non_spec.emplace_back(rep.file, rep.policy);
-    rows[{env, direction, method}].push_back(rep);
-    configs[rep.file] = r.get_attr_string("/", "config");
-  }
-  if (rows.empty()) throw UsageError(eval_dir.string() + ": no huauv eval files found");
-
-  std::ostringstream md, csv;
-  md << "# Table II reproduction\n\n";
-  md << "Mean ± std over the trials of each evaluation (failed trials included), success in %. "
-        "With several training seeds, each cell is the mean over seeds ± the 95 % confidence "
-        "interval of that mean (Student t), and `seeds` gives their number. Paper values: SPEC §7.\n\n";
-  if (!non_spec.empty()) {
-    md << "**Not the SPEC §5 protocol:** " << non_spec.size()
-       << " evaluation file(s) did not act deterministically with the trained networks:";
-    if (non_spec.size() <= 4) {
-      for (std::size_t i = 0; i < non_spec.size(); ++i)
-        md << (i ? ", `" : " `") << non_spec[i].first << "` (" << non_spec[i].second << ")";
-    } else {  // a whole run directory: counts, and the per-file policy is in table2_seeds.csv
-      std::map<std::string, int> counts;
-      for (const auto& f : non_spec) ++counts[f.second];
-      const char* sep = " ";
-      for (const auto& [kind, n] : counts) {
-        md << sep << n << " " << kind;
-        sep = ", ";
-      }
-      md << " (the `policy` column of `table2_seeds.csv` names each file's)";
-    }
-    md << ". `explore` sampled the policy or added action noise (`eval.explore: true`); "
-          "`continued_training` is the authors' test, which keeps training during it "
-          "(`eval.continue_training: true`).\n\n";
-  }
-  md << "| env | test | t_air (s) | t_under (s) | success (%) | paper t_air | paper t_under | paper success | Δ success | seeds | trials |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  csv << "env,test,method,t_air_mean,t_air_std,t_under_mean,t_under_std,success_pct,success_ci95,seeds,trials,"
-         "paper_t_air_mean,paper_t_air_std,paper_t_under_mean,paper_t_under_std,paper_success_pct,success_diff\n";
-  for (const PaperRow& p : kPaper) {
-    auto it = rows.find({p.env, p.direction, p.method});
-    const std::string test = std::string(p.direction) + "-" + p.method;
-    std::string cell_air = "—", cell_under = "—", cell_success = "—", diff = "—";
-    std::string csv_vals = ",,,,,,0,0";
-    int seeds = 0, trials = 0;
-    if (it != rows.end()) {
-      const auto& reps = it->second;
-      seeds = static_cast<int>(reps.size());
-      std::vector<double> ta, tu, su;
-      for (const auto& r : reps) {
-        ta.push_back(r.t_air_mean);
-        tu.push_back(r.t_under_mean);
-        su.push_back(r.success);
-        trials += r.trials;
-      }
-      if (seeds == 1) {
-        const auto& r = reps[0];
-        cell_air = fmt("%.2f ± %.2f", r.t_air_mean, r.t_air_sd);
-        cell_under = fmt("%.2f ± %.2f", r.t_under_mean, r.t_under_sd);
-        cell_success = fmt("%.0f", r.success);
-        csv_vals = fmt("%.4f,%.4f", r.t_air_mean, r.t_air_sd) + "," + fmt("%.4f,%.4f", r.t_under_mean, r.t_under_sd) + "," +
-                   fmt("%.2f", r.success) + ",," + std::to_string(seeds) + "," + std::to_string(trials);
-      } else {
-        cell_air = fmt("%.2f ± %.2f", mean(ta, NAN), ci95(ta));
-        cell_under = fmt("%.2f ± %.2f", mean(tu, NAN), ci95(tu));
-        cell_success = fmt("%.1f ± %.1f", mean(su, NAN), ci95(su));
-        csv_vals = fmt("%.4f,%.4f", mean(ta, NAN), ci95(ta)) + "," + fmt("%.4f,%.4f", mean(tu, NAN), ci95(tu)) + "," +
-                   fmt("%.2f,%.2f", mean(su, NAN), ci95(su)) + "," + std::to_string(seeds) + "," + std::to_string(trials);
-      }
-      diff = fmt("%+.0f", mean(su, NAN) - p.success);
-    }
-    md << "| " << p.env << " | " << test << " | " << cell_air << " | " << cell_under << " | " << cell_success << " | "
-       << fmt("%.2f ± %.2f", p.t_air, p.t_air_sd) << " | " << fmt("%.2f ± %.2f", p.t_under, p.t_under_sd) << " | "
-       << fmt("%.0f", p.success) << " | " << diff << " | " << seeds << " | " << trials << " |\n";
-    const double ours_success = it != rows.end() ? [&] {
-      std::vector<double> su;
-      for (const auto& r : it->second) su.push_back(r.success);
-      return mean(su, NAN);
-    }() : NAN;
-    csv << p.env << "," << p.direction << "," << p.method << "," << csv_vals << "," << fmt("%.2f,%.2f", p.t_air, p.t_air_sd)
-        << "," << fmt("%.2f,%.2f", p.t_under, p.t_under_sd) << "," << fmt("%.0f", p.success) << ","
-        << (std::isfinite(ours_success) ? fmt("%.2f", ours_success - p.success) : "") << "\n";
-  }
-
-  // Every evaluation file on its own (each training seed of a row, and the LEE rows).
-  std::ostringstream per_md, per_csv;
-  per_csv << "env,test,method,file,trials,t_air_mean,t_air_std,t_under_mean,t_under_std,success_pct,policy\n";
-  for (const auto& [key, reps] : rows) {
-    const auto& [env, direction, method] = key;
-    for (const auto& r : reps) {
-      per_csv << env << "," << direction << "," << method << "," << r.file << "," << r.trials << ","
-              << fmt("%.4f,%.4f", r.t_air_mean, r.t_air_sd) << "," << fmt("%.4f,%.4f", r.t_under_mean, r.t_under_sd)
-              << "," << fmt("%.2f", r.success) << "," << r.policy << "\n";
-      if (reps.size() > 1)
-        per_md << "| " << env << " | " << direction << "-" << method << " | `" << r.file << "` | "
-               << fmt("%.2f ± %.2f", r.t_air_mean, r.t_air_sd) << " | " << fmt("%.2f ± %.2f", r.t_under_mean, r.t_under_sd)
-               << " | " << fmt("%.0f", r.success) << " | " << r.trials << " |\n";
-    }
-  }
-  if (!per_md.str().empty())
-    md << "\n## Per training seed\n\nMean ± std over the trials of each evaluation file (also in "
-          "`table2_seeds.csv`).\n\n| env | test | file | t_air (s) | t_under (s) | success (%) | trials |\n"
-          "|---|---|---|---|---|---|---|\n"
-       << per_md.str();
-
-  // Provenance: commits, machine, training lengths and wall times, the configs.
+// Commits, machine, training lengths and wall times, the configs.
+std::string provenance(const fs::path& dir, const EvalFiles& evals) {
+  const auto& files = evals.files;
+  const auto& configs = evals.configs;
   std::ostringstream prov;
   prov << "## Provenance\n\n";
   prov << "- report written by huauv " << version_string() << "\n";
@@ -275,14 +91,25 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
       prov << "- `" << file << "`: config does not parse with this binary (" << e.what() << ")\n";
     }
   }
+  return prov.str();
+}
 
-  auto write = [&](const fs::path& p, const std::string& text) { io::write_file_atomic(p.string(), text); };
+}  // namespace
 
-  write(dir / "table2.md", md.str() + "\n" + prov.str());
-  write(dir / "table2.csv", csv.str());
-  write(dir / "table2_seeds.csv", per_csv.str());
-  write(dir / "provenance.md", prov.str());
-  out << md.str();
+int run_report_command(const std::string& run_dir, std::ostream& out) {
+  const fs::path dir(run_dir);
+  const fs::path eval_dir = dir / "eval";
+  if (!fs::is_directory(eval_dir)) throw UsageError(run_dir + ": no eval/ directory with HDF5 files to report");
+  const EvalFiles evals = read_eval_files(eval_dir);
+  const Table2Text t = format_table2(evals);
+  const std::string prov = provenance(dir, evals);
+  // Each file is replaced atomically: a failure (a full disk) leaves the earlier one intact.
+  const std::pair<fs::path, std::string> outputs[] = {{dir / "table2.md", t.md + "\n" + prov},
+                                                      {dir / "table2.csv", t.csv},
+                                                      {dir / "table2_seeds.csv", t.seeds_csv},
+                                                      {dir / "provenance.md", prov}};
+  for (const auto& [path, text] : outputs) io::write_file_atomic(path.string(), text);
+  out << t.md;
   out << "wrote " << (dir / "table2.md").string() << ", " << (dir / "table2.csv").string() << ", "
       << (dir / "table2_seeds.csv").string() << ", " << (dir / "provenance.md").string() << "\n";
   return 0;
