@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 #include "io/h5_output.hpp"  // IoError
 
@@ -51,39 +52,63 @@ void fsync_parent_dir(const std::string& file) {
   fsync_path(dir.empty() ? "." : dir.string(), true);
 }
 
-void write_file_atomic(const std::string& path, std::string_view bytes, const std::string& tmp_suffix) {
-  const std::string tmp = path + tmp_suffix;
+namespace {
+
+// Writes a temporary file through `produce`, which calls the given sink with consecutive byte
+// ranges and returns "" or its own failure; then publishes it onto `dest`. Returns "" or the
+// reason for failure, with the temporary removed.
+template <class Produce>
+std::string write_then_publish(const std::string& tmp, const std::string& dest, Produce&& produce) {
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError("cannot write " + path + ": cannot create " + tmp + ": " + errno_text(errno));
+  if (fd < 0) return "cannot create " + tmp + ": " + errno_text(errno);
   std::string err;
-  std::size_t off = 0;
-  while (off < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      err = "write to " + tmp + " failed: " + errno_text(n < 0 ? errno : EIO);
-      break;
+  auto sink = [&](const char* p, std::size_t n) {
+    while (n > 0 && err.empty()) {
+      const ssize_t w = ::write(fd, p, n);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) {
+        err = "write to " + tmp + " failed: " + errno_text(w < 0 ? errno : EIO);
+        break;
+      }
+      p += w;
+      n -= static_cast<std::size_t>(w);
     }
-    off += static_cast<std::size_t>(n);
-  }
+    return err.empty();
+  };
+  std::string perr = produce(sink);
+  if (err.empty()) err = perr;
   // close() can be the first to report a failed write (e.g. on NFS).
   if (::close(fd) != 0 && err.empty()) err = "close of " + tmp + " failed: " + errno_text(errno);
-  if (err.empty()) err = publish(tmp, path);
-  if (!err.empty()) {
-    remove_quietly(tmp);
-    throw IoError("cannot write " + path + ": " + err);
-  }
+  if (err.empty()) err = publish(tmp, dest);
+  if (!err.empty()) remove_quietly(tmp);
+  return err;
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, std::string_view bytes, const std::string& tmp_suffix) {
+  const std::string err = write_then_publish(path + tmp_suffix, path, [&](auto& sink) {
+    sink(bytes.data(), bytes.size());
+    return std::string();
+  });
+  if (!err.empty()) throw IoError("cannot write " + path + ": " + err);
 }
 
 void copy_file_atomic(const std::string& src, const std::string& dest, const std::string& tmp_suffix) {
-  const std::string tmp = dest + tmp_suffix;
-  std::error_code ec;
-  fs::copy_file(src, tmp, fs::copy_options::overwrite_existing, ec);
-  std::string err = ec ? ec.message() : publish(tmp, dest);
-  if (!err.empty()) {
-    remove_quietly(tmp);
-    throw IoError("cannot copy " + src + " to " + dest + ": " + err);
-  }
+  // A plain read/write loop: std::filesystem::copy_file reports ENOSPC as EIO on some systems.
+  const int in = ::open(src.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0) throw IoError("cannot copy " + src + " to " + dest + ": cannot open " + src + ": " + errno_text(errno));
+  const std::string err = write_then_publish(dest + tmp_suffix, dest, [&](auto& sink) {
+    std::vector<char> buf(1 << 20);
+    while (true) {
+      const ssize_t n = ::read(in, buf.data(), buf.size());
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) return "read of " + src + " failed: " + errno_text(errno);
+      if (n == 0 || !sink(buf.data(), static_cast<std::size_t>(n))) return std::string();
+    }
+  });
+  ::close(in);
+  if (!err.empty()) throw IoError("cannot copy " + src + " to " + dest + ": " + err);
 }
 
 }  // namespace huauv::io
