@@ -10,7 +10,12 @@
 // path is never touched before commit()); in open_append() mode the file itself, which
 // table() then detects and refuses. snapshot() makes a copy that is safe regardless.
 //
-// Single-threaded use only. No global state: HDF5's error printing is silenced per call.
+// A full disk or an I/O error (docs/hdf5_schema.md, "A full disk and I/O errors") throws
+// IoError naming the file and the system's reason; the file then takes no more writes, still
+// closes cleanly, and a create() .partial is deleted.
+//
+// Single-threaded use only. No global state: HDF5's error printing is silenced per call, and
+// the guarded file driver is registered per file.
 #pragma once
 #include <concepts>
 #include <cstdint>
