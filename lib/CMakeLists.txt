@@ -2,7 +2,7 @@
 # config <- sim <- control <- env <- rl <- experiment <- apps  (io is used by experiment only).
 function(huauv_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*/*.cpp)
   if(srcs)
     add_library(huauv_${name} STATIC ${srcs})
     target_include_directories(huauv_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

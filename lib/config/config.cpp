@@ -52,8 +52,11 @@ template <class E>
 struct EnumNames {
   std::vector<std::pair<const char*, E>> names;
 };
-const EnumNames<MediumProfile> kProfiles{{{"as_published", MediumProfile::as_published},
-                                          {"physical", MediumProfile::physical}}};
+const EnumNames<MediumProfile> kProfiles{{
+#define HUAUV_MEDIUM_NAME(name) {#name, MediumProfile::name},
+    HUAUV_MEDIUM_MODELS(HUAUV_MEDIUM_NAME)
+#undef HUAUV_MEDIUM_NAME
+}};
 const EnumNames<CurrentModel> kCurrents{{{"none", CurrentModel::none},
                                          {"constant", CurrentModel::constant},
                                          {"ou", CurrentModel::ou}}};
@@ -385,6 +388,13 @@ void fields(V& v, MediumParams& p) {
   v("coriolis", p.coriolis);
   v("damping", p.damping);
   v("buoyancy", p.buoyancy);
+  v.section("waves", p.waves);
+}
+template <class V>
+void fields(V& v, WavesParams& p) {
+  v("amplitude", p.amplitude, nonneg);
+  v("period", p.period, positive);
+  v("direction", p.direction, Range{-M_PI, M_PI});
 }
 template <class V>
 void fields(V& v, WindParams& p) {

@@ -63,11 +63,32 @@ struct VehicleParams {
   double rolling_moment_coefficient = 1e-6;
 };
 
-enum class MediumProfile { as_published, physical };
+// The medium models of lib/sim/medium/ (docs/medium.md); `medium.profile` names one. This list is
+// the registry: adding a model means one file in lib/sim/medium/ that defines
+// make_medium_<name>(), and its name here (the enum, the config names and the simulator's
+// factory table are all generated from it).
+#define HUAUV_MEDIUM_MODELS(X) \
+  X(as_published)              \
+  X(physical)
+
+enum class MediumProfile {
+#define HUAUV_MEDIUM_ENUM(name) name,
+  HUAUV_MEDIUM_MODELS(HUAUV_MEDIUM_ENUM)
+#undef HUAUV_MEDIUM_ENUM
+};
+
+// Linear (Airy) surface waves on the free surface (docs/medium.md; not in the paper):
+// eta(x, y, t) = A cos(k (x cos d + y sin d) - w t), w = 2 pi / T, deep water w^2 = g k.
+// Amplitude 0 is the paper's flat surface z = 0.
+struct WavesParams {
+  double amplitude = 0.0;  // A, m
+  double period = 2.0;     // T, s
+  double direction = 0.0;  // d, rad: the waves travel towards (cos d, sin d)
+};
 
 // SPEC §2: medium model (UUV Simulator "fossen" as the original vehicle used it).
 struct MediumParams {
-  MediumProfile profile = MediumProfile::as_published;
+  MediumProfile profile = MediumProfile::as_published;  // the medium model
   double fluid_density = 1028.0;
   double volume = 1e-4;                 // displaced volume V, m^3
   double box_height = 0.1;              // h of the submerged-volume ramp
@@ -83,6 +104,7 @@ struct MediumParams {
   bool coriolis = true;
   bool damping = true;
   bool buoyancy = true;
+  WavesParams waves{};
 };
 
 // SPEC §2: OU wind, air only, stepped and held once per `period` s.

@@ -115,7 +115,8 @@ StepResult NavEnv::advance(RefFn&& reference, const Eigen::Vector3d& action) {
     const Vector4 omega = lee_.rotor_speeds(sim_->state(), reference(sim_->state()));
     for (int j = 0; j < physics_steps_per_control_step_; ++j) {
       sim_->step(omega);
-      if (sim_->state().position.z() > 0.0) ep_.t_air += dt;
+      // Air or water by the local free surface (z = 0 without waves).
+      if (sim_->state().medium() == Medium::air) ep_.t_air += dt;
       else ep_.t_under += dt;
     }
     // Geometric bounds and physical contact end the episode at once (SPEC §5).

@@ -37,8 +37,8 @@ struct EpisodeState {
   Vector3 start = Vector3::Zero();   // where this episode began (Lee baseline trajectory)
   Vector3 target = Vector3::Zero();
   Eigen::Vector3d prev_action = Eigen::Vector3d::Zero();
-  double t_air = 0.0;       // simulated s with z > 0
-  double t_under = 0.0;     // simulated s with z <= 0
+  double t_air = 0.0;       // simulated s above the local surface (z > 0 without waves)
+  double t_under = 0.0;     // simulated s at or below it
   int arrivals = 0;
   int targets_drawn = 0;    // training goal sampler: alternates air/water targets
   bool training = false;

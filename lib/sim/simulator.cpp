@@ -1,16 +1,20 @@
 // HUAUV simulator on ODE (SPEC §1-§3). See simulator.hpp for the interface.
 //
-// Per physics step (step()):
-//   1. wind / current OU processes advance when a new `period` begins (held in between);
-//   2. motors: first-order lag, exact discretisation (RotorS FirstOrderFilter);
-//   3. rotor wrench: thrust, yaw reaction, rotor drag and rolling moment (RotorS
-//      gazebo_motor_model), summed in body axes about the CoM;
-//   4. medium wrench (UUV Simulator "fossen" HMFossen + BuoyantObject), body axes, and buoyancy
-//      (world, at the CoM);
-//   5. dWorldStep (deterministic direct solver; no joints, so no contact response);
-//   6. contact detection of the vehicle box against the static geoms (dCollide after a cheap
+// step() is a short sequence of named stages, in the spirit of MuJoCo's mj_step:
+//   1. advance_disturbances: wind / current OU processes advance when a new `period` begins
+//      (held in between);
+//   2. read_body: the ODE body state in body axes;
+//   3. medium_stage: the free surface, the fluid at each rotor (water or air, current or wind)
+//      and the medium wrench of the medium model (lib/sim/medium/, docs/medium.md; UUV
+//      Simulator "fossen" HMFossen + BuoyantObject by default);
+//   4. rotor_stage: motor first-order lag (exact discretisation, RotorS FirstOrderFilter), then
+//      thrust, yaw reaction, rotor drag and rolling moment (RotorS gazebo_motor_model), summed in
+//      body axes about the CoM;
+//   5. integrate: rotor + medium wrench applied, dWorldStep (deterministic direct solver; no
+//      joints, so no contact response), speed guard;
+//   6. detect_contacts: the vehicle box against the static geoms (dCollide after a cheap
 //      bounding-sphere vs AABB pre-check);
-//   7. state_ refresh.
+//   7. refresh_state: state_ from the new body state.
 #include "sim/simulator.hpp"
 
 #include <ode/ode.h>
@@ -28,9 +32,6 @@
 namespace huauv {
 
 namespace {
-
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Matrix3 = Eigen::Matrix3d;
 
 // RNG stream ids for Rng::derive(seed, stream).
 constexpr std::uint64_t kStreamWind = 101;
@@ -60,14 +61,6 @@ double ou_stationary_std(double theta, double sigma, double period) {
   const double phi = 1.0 - theta * period;
   if (std::abs(phi) < 1.0) return sigma / std::sqrt(1.0 - phi * phi);
   return sigma;  // non-stationary parameters: start with one innovation's spread
-}
-
-// SPEC §2 submerged fraction V_s / V for body-origin height z (ramp over the box height h).
-double submerged_fraction(double z, const MediumParams& m) {
-  const double h = m.box_height;
-  if (z >= 0.0) return 0.0;
-  if (!(h > 0.0) || z <= -0.5 * h) return 1.0;
-  return (-z + 0.5 * h) / h;
 }
 
 long steps_per_period(double period, double dt) {
@@ -114,11 +107,11 @@ struct Simulator::Impl {
   std::array<Vector3, kNumRotors> rotor_pos{};
   std::array<double, kNumRotors> rotor_dir{};
 
-  // Medium.
-  Matrix6 added_mass = Matrix6::Zero();  // M_A in body FLU axes
-  Vector6 d_lin = Vector6::Zero(), d_quad = Vector6::Zero();
-  Vector6 last_nu = Vector6::Zero();
-  Vector6 acc_filtered = Vector6::Zero();
+  // Medium: the model's state, and the fluid each rotor sees this step (set by medium_stage).
+  MediumState medium;
+  std::array<Vector3, kNumRotors> rotor_fluid{};    // wind (air) or current (water), body axes
+  std::array<double, kNumRotors> rotor_thrust_factor{};
+  Vector6 hydro = Vector6::Zero();                  // body-axes medium wrench of this step
 
   // Disturbances and noise.
   Rng wind_rng, current_rng, sensor_rng;
@@ -305,18 +298,7 @@ Simulator::Simulator(const Scenario& scenario, const SimParams& sim, const Vehic
     I.rotor_dir[i] = static_cast<double>(r.direction);
   }
 
-  // Added mass: linear block diagonal; the rotational block is published in FRD body axes
-  // (UUV Simulator / Fossen convention) while this body frame is FLU, so it is converted with
-  // T = diag(1, -1, -1): M_FLU = T M_FRD T (flips the sign of the xy and xz couplings).
-  for (int a = 0; a < 3; ++a) I.added_mass(a, a) = medium_.added_mass_linear[a];
-  const Eigen::Vector3d t_frd(1.0, -1.0, -1.0);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      I.added_mass(3 + r, 3 + c) = t_frd[r] * medium_.added_mass_rotational[3 * r + c] * t_frd[c];
-  for (int a = 0; a < 6; ++a) {
-    I.d_lin[a] = medium_.linear_damping[a];
-    I.d_quad[a] = medium_.quadratic_damping[a];
-  }
+  medium_model_ = make_medium_model(medium_, sim_);
 
   I.wind_steps = steps_per_period(wind_.period, dt);
   I.current_steps = steps_per_period(current_.period, dt);
@@ -329,7 +311,7 @@ Simulator::Simulator(const Scenario& scenario, const SimParams& sim, const Vehic
 Simulator::~Simulator() = default;
 
 double Simulator::submerged_volume(double z, const MediumParams& medium) {
-  return medium.volume * submerged_fraction(z, medium);
+  return medium.volume * submerged_fraction_ramp(z, medium.box_height);
 }
 
 double Simulator::hover_rotor_speed() const {
@@ -350,8 +332,6 @@ void Simulator::reset(const Vector3& position, double yaw, std::uint64_t seed) {
   dBodyEnable(I.body);
 
   I.omega.setConstant(hover_rotor_speed());
-  I.last_nu.setZero();
-  I.acc_filtered.setZero();
   I.step_count = 0;
 
   I.wind_rng.reseed(Rng::derive(seed, kStreamWind));
@@ -370,11 +350,15 @@ void Simulator::reset(const Vector3& position, double yaw, std::uint64_t seed) {
   if (current_.model == CurrentModel::ou && current_.sigma > 0.0)
     for (int a = 0; a < 3; ++a) I.current[a] += I.current_std0 * I.current_rng.normal();
 
-  // The acceleration filter starts from the fluid-relative velocity at rest (so a constant
-  // current does not kick the added-mass term on the first step).
-  const double frac0 = submerged_fraction(position.z(), medium_);
-  const Eigen::Matrix3d R0 = Quaternion(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  I.last_nu.head<3>() = -frac0 * (R0.transpose() * I.current);
+  // The medium model's state for the body at rest at the reset pose.
+  BodyState at_rest;
+  at_rest.dt = sim_.physics_dt;
+  at_rest.position = position;
+  at_rest.rotation = Quaternion(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  at_rest.current_world = I.current;
+  at_rest.current = at_rest.rotation.transpose() * I.current;
+  at_rest.surface = medium_model_->surface_height(position.x(), position.y(), 0.0);
+  medium_model_->reset(at_rest, I.medium);
 
   contact_ = false;
   wrench_ = MediumWrench{};
@@ -386,37 +370,92 @@ void Simulator::reset(const Vector3& position, double yaw, std::uint64_t seed) {
   state_.position = Vector3(pb[0], pb[1], pb[2]);
   state_.orientation = Quaternion(qb[0], qb[1], qb[2], qb[3]);
   state_.rotor_speed = I.omega;
-  state_.submerged_fraction = frac0;
+  state_.surface = at_rest.surface;
+  state_.submerged_fraction = medium_model_->submerged_fraction(position.z() - at_rest.surface);
   state_.wind = I.wind;
   state_.current = I.current;
 }
 
+// The body state at the start of a step, in the axes the stages use.
+struct Simulator::Frame {
+  const dReal* p;  // world position (ODE storage)
+  Matrix3 R;       // body -> world
+  Vector3 v_b, w_b, wind_b, current_b;
+};
+
 void Simulator::step(const Vector4& rotor_speed_command) {
   ensure_ode_thread();
-  Impl& I = *impl_;
-  const double dt = sim_.physics_dt;
+  advance_disturbances();
+  const Frame f = read_body();
+  medium_stage(f);
+  Vector3 force_b, torque_b;
+  rotor_stage(rotor_speed_command, f, force_b, torque_b);
+  integrate(force_b, torque_b);
+  detect_contacts();
+  refresh_state();
+}
 
-  // 1. Disturbances: a new OU sample at the start of every period, held in between.
+// A new OU sample at the start of every period, held in between.
+void Simulator::advance_disturbances() {
+  Impl& I = *impl_;
   if (I.step_count > 0) {
     if (wind_.enabled && I.step_count % I.wind_steps == 0) I.step_wind(wind_);
     if (current_.model == CurrentModel::ou && I.step_count % I.current_steps == 0)
       I.step_current(current_);
   }
+}
 
-  // 2. Body state.
-  const dReal* p = dBodyGetPosition(I.body);
+Simulator::Frame Simulator::read_body() const {
+  const Impl& I = *impl_;
   const dReal* qd = dBodyGetQuaternion(I.body);
   const dReal* vw = dBodyGetLinearVel(I.body);
   const dReal* ww = dBodyGetAngularVel(I.body);
   const Quaternion q(qd[0], qd[1], qd[2], qd[3]);
-  const Matrix3 R = q.toRotationMatrix();  // body -> world
+  Frame f;
+  f.p = dBodyGetPosition(I.body);
+  f.R = q.toRotationMatrix();
   const Vector3 v_world(vw[0], vw[1], vw[2]);
-  const Vector3 v_b = R.transpose() * v_world;
-  const Vector3 w_b = R.transpose() * Vector3(ww[0], ww[1], ww[2]);
-  const Vector3 wind_b = R.transpose() * Vector3(I.wind.x(), I.wind.y(), 0.0);
-  const Vector3 current_b = R.transpose() * I.current;
+  f.v_b = f.R.transpose() * v_world;
+  f.w_b = f.R.transpose() * Vector3(ww[0], ww[1], ww[2]);
+  f.wind_b = f.R.transpose() * Vector3(I.wind.x(), I.wind.y(), 0.0);
+  f.current_b = f.R.transpose() * I.current;
+  return f;
+}
 
-  // 3. Motors: exact discretisation of the first-order lag (RotorS FirstOrderFilter).
+// Everything the medium does this step (SPEC §2): which fluid each rotor turns in, and the
+// medium model's wrench on the body.
+void Simulator::medium_stage(const Frame& f) {
+  Impl& I = *impl_;
+  const double t = static_cast<double>(I.step_count) * sim_.physics_dt;
+  const MediumModel& model = *medium_model_;
+  // A rotor at or below the local surface turns in water: thrust factor, drag against the current.
+  for (int i = 0; i < kNumRotors; ++i) {
+    const Vector3& r = I.rotor_pos[i];
+    const double rotor_z = f.p[2] + f.R.row(2).dot(r);
+    const double surface = model.surface_height(f.p[0] + f.R.row(0).dot(r), f.p[1] + f.R.row(1).dot(r), t);
+    const bool under = rotor_z <= surface;
+    I.rotor_thrust_factor[i] = under ? medium_.water_thrust_factor : 1.0;
+    I.rotor_fluid[i] = under ? f.current_b : f.wind_b;
+  }
+  BodyState b;
+  b.time = t;
+  b.dt = sim_.physics_dt;
+  b.position = Vector3(f.p[0], f.p[1], f.p[2]);
+  b.rotation = f.R;
+  b.velocity = f.v_b;
+  b.angular_velocity = f.w_b;
+  b.current_world = I.current;
+  b.current = f.current_b;
+  b.surface = model.surface_height(f.p[0], f.p[1], t);
+  wrench_ = model.wrench(b, I.medium);
+  I.hydro = wrench_.body();
+}
+
+// Motors and the rotor wrench in body axes about the CoM (RotorS gazebo_motor_model).
+void Simulator::rotor_stage(const Vector4& rotor_speed_command, const Frame& f, Vector3& force_b,
+                            Vector3& torque_b) {
+  Impl& I = *impl_;
+  // Exact discretisation of the first-order lag (RotorS FirstOrderFilter).
   const double w_max = vehicle_.max_rotor_speed;
   for (int i = 0; i < kNumRotors; ++i) {
     double c = rotor_speed_command[i];
@@ -426,25 +465,22 @@ void Simulator::step(const Vector4& rotor_speed_command) {
     I.omega[i] = a * I.omega[i] + (1.0 - a) * c;
   }
 
-  // 4. Rotor wrench in body axes about the CoM (RotorS gazebo_motor_model).
-  Vector3 force_b = Vector3::Zero();
-  Vector3 torque_b = Vector3::Zero();
+  force_b = Vector3::Zero();
+  torque_b = Vector3::Zero();
   const double kf = vehicle_.force_constant, km = vehicle_.moment_constant;
   const double cd = vehicle_.rotor_drag_coefficient, cr = vehicle_.rolling_moment_coefficient;
   for (int i = 0; i < kNumRotors; ++i) {
     const Vector3& r = I.rotor_pos[i];
-    const double rotor_z = p[2] + R.row(2).dot(r);
-    const bool under = rotor_z <= 0.0;
     const double w = I.omega[i];
-    const double thrust = kf * w * w * (under ? medium_.water_thrust_factor : 1.0);
+    const double thrust = kf * w * w * I.rotor_thrust_factor[i];
     // Thrust along body +z at the rotor: force (0,0,T), torque r x (0,0,T).
     force_b.z() += thrust;
     torque_b.x() += r.y() * thrust;
     torque_b.y() -= r.x() * thrust;
     torque_b.z() -= I.rotor_dir[i] * km * thrust;  // yaw reaction
-    // Rotor drag: rotor velocity relative to the fluid (wind in air, current in water), with
-    // the component along the rotor axis (body z) removed.
-    const Vector3 rel = v_b + w_b.cross(r) - (under ? current_b : wind_b);
+    // Rotor drag: rotor velocity relative to the fluid it turns in, with the component along
+    // the rotor axis (body z) removed.
+    const Vector3 rel = f.v_b + f.w_b.cross(r) - I.rotor_fluid[i];
     const Vector3 v_perp(rel.x(), rel.y(), 0.0);
     const double aw = std::abs(w);
     const Vector3 drag = -aw * cd * v_perp;
@@ -452,81 +488,107 @@ void Simulator::step(const Vector4& rotor_speed_command) {
     torque_b += r.cross(drag);
     torque_b += -aw * cr * v_perp;  // rolling moment, applied as a pure torque
   }
+}
 
-  // 5. Medium (SPEC §2).
-  const double frac = submerged_fraction(p[2], medium_);
-  const double vs = medium_.volume * frac;
-  const bool physical = medium_.profile == MediumProfile::physical;
-  const double scale = physical ? frac : 1.0;
-  // Fluid-relative body velocity; the current acts in proportion to submersion.
-  Vector6 nu;
-  nu.head<3>() = v_b - frac * current_b;
-  nu.tail<3>() = w_b;
-  const double k = medium_.accel_filter;
-  I.acc_filtered = k * I.acc_filtered + (1.0 - k) * ((nu - I.last_nu) / dt);
-  I.last_nu = nu;
-
-  wrench_.buoyancy_world = Vector3(0.0, 0.0, medium_.buoyancy ? medium_.fluid_density * vs * sim_.gravity : 0.0);
-  if (medium_.added_mass && scale != 0.0)
-    wrench_.added_mass = -scale * (I.added_mass * I.acc_filtered);
-  else
-    wrench_.added_mass.setZero();
-  if (medium_.coriolis && scale != 0.0) {
-    // Fossen's C_A(nu) = [0, -S(a1); -S(a1), -S(a2)], [a1; a2] = M_A nu, tau = -C_A nu.
-    const Vector6 ab = I.added_mass * nu;
-    const Vector3 a1 = ab.head<3>(), a2 = ab.tail<3>();
-    const Vector3 v = nu.head<3>(), om = nu.tail<3>();
-    Vector6 can;
-    can.head<3>() = -a1.cross(om);
-    can.tail<3>() = -a1.cross(v) - a2.cross(om);
-    wrench_.coriolis = -scale * can;
-  } else {
-    wrench_.coriolis.setZero();
-  }
-  if (medium_.damping && scale != 0.0) {
-    // UUV Simulator computes -D nu with D = -(params); with the authors' positive params that
-    // is +(D_lin + D_quad |nu|) nu (adds energy). The physical profile dissipates.
-    const Vector6 dn = (I.d_lin + I.d_quad.cwiseProduct(nu.cwiseAbs())).cwiseProduct(nu);
-    wrench_.damping = (physical ? -scale : scale) * dn;
-  } else {
-    wrench_.damping.setZero();
-  }
-  const Vector6 hydro = wrench_.added_mass + wrench_.coriolis + wrench_.damping;
-  force_b += hydro.head<3>();
-  torque_b += hydro.tail<3>();
-
-  // 6. Apply and integrate.
+// Rotor and medium wrench applied, one dWorldStep, and the speed guard.
+void Simulator::integrate(const Vector3& rotor_force_b, const Vector3& rotor_torque_b) {
+  Impl& I = *impl_;
+  Vector3 force_b = rotor_force_b, torque_b = rotor_torque_b;
+  force_b += I.hydro.head<3>();
+  torque_b += I.hydro.tail<3>();
   dBodyAddRelForce(I.body, force_b.x(), force_b.y(), force_b.z());
   dBodyAddRelTorque(I.body, torque_b.x(), torque_b.y(), torque_b.z());
   if (wrench_.buoyancy_world.z() != 0.0) dBodyAddForce(I.body, 0.0, 0.0, wrench_.buoyancy_world.z());
-  dWorldStep(I.world, dt);
+  dWorldStep(I.world, sim_.physics_dt);
   ++I.step_count;
-  {
-    const dReal* v = dBodyGetLinearVel(I.body);
-    const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    if (v2 > kMaxLinearSpeed * kMaxLinearSpeed) {
-      const double f = kMaxLinearSpeed / std::sqrt(v2);
-      dBodySetLinearVel(I.body, v[0] * f, v[1] * f, v[2] * f);
-    }
+  const dReal* v = dBodyGetLinearVel(I.body);
+  const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  if (v2 > kMaxLinearSpeed * kMaxLinearSpeed) {
+    const double f = kMaxLinearSpeed / std::sqrt(v2);
+    dBodySetLinearVel(I.body, v[0] * f, v[1] * f, v[2] * f);
   }
+}
 
-  // 7. Contact detection (no response: contact ends the episode).
+// No response: contact ends the episode.
+void Simulator::detect_contacts() {
+  const dReal* pn = dBodyGetPosition(impl_->body);
+  if (!contact_ && impl_->check_contact(pn)) contact_ = true;
+}
+
+void Simulator::refresh_state() {
+  const Impl& I = *impl_;
   const dReal* pn = dBodyGetPosition(I.body);
-  if (!contact_ && I.check_contact(pn)) contact_ = true;
-
-  // 8. State.
   const dReal* qn = dBodyGetQuaternion(I.body);
   const dReal* vn = dBodyGetLinearVel(I.body);
   const dReal* wn = dBodyGetAngularVel(I.body);
-  state_.time = static_cast<double>(I.step_count) * dt;
+  state_.time = static_cast<double>(I.step_count) * sim_.physics_dt;
   state_.position = Vector3(pn[0], pn[1], pn[2]);
   state_.orientation = Quaternion(qn[0], qn[1], qn[2], qn[3]);
   state_.linear_velocity = Vector3(vn[0], vn[1], vn[2]);
   state_.angular_velocity = state_.orientation.toRotationMatrix().transpose() * Vector3(wn[0], wn[1], wn[2]);
   state_.rotor_speed = I.omega;
-  state_.submerged_fraction = submerged_fraction(pn[2], medium_);
+  state_.surface = medium_model_->surface_height(pn[0], pn[1], state_.time);
+  state_.submerged_fraction = medium_model_->submerged_fraction(pn[2] - state_.surface);
   state_.wind = I.wind;
   state_.current = I.current;
+}
+
+SimSnapshot Simulator::snapshot() const {
+  const Impl& I = *impl_;
+  SimSnapshot s;
+  const dReal* p = dBodyGetPosition(I.body);
+  const dReal* q = dBodyGetQuaternion(I.body);
+  const dReal* R = dBodyGetRotation(I.body);
+  const dReal* v = dBodyGetLinearVel(I.body);
+  const dReal* w = dBodyGetAngularVel(I.body);
+  std::copy(p, p + 3, s.body_position.begin());
+  std::copy(q, q + 4, s.body_quaternion.begin());
+  std::copy(R, R + 12, s.body_rotation.begin());
+  std::copy(v, v + 3, s.body_linear_velocity.begin());
+  std::copy(w, w + 3, s.body_angular_velocity.begin());
+  s.rotor_speed = I.omega;
+  s.medium = I.medium;
+  s.wind = I.wind;
+  s.current = I.current;
+  s.wind_rng = I.wind_rng.state();
+  s.current_rng = I.current_rng.state();
+  s.sensor_rng = I.sensor_rng.state();
+  s.step_count = I.step_count;
+  s.contact = contact_;
+  s.state = state_;
+  s.wrench = wrench_;
+  return s;
+}
+
+void Simulator::restore(const SimSnapshot& s) {
+  ensure_ode_thread();
+  Impl& I = *impl_;
+  const auto& p = s.body_position;
+  dBodySetPosition(I.body, p[0], p[1], p[2]);
+  const dQuaternion q = {s.body_quaternion[0], s.body_quaternion[1], s.body_quaternion[2], s.body_quaternion[3]};
+  dBodySetQuaternion(I.body, q);  // also tells the collision box that the body moved
+  // dBodySetQuaternion re-normalises, which can change the last bit; put the stored values back
+  // into the body (ODE's getters return pointers to its storage).
+  std::copy(s.body_quaternion.begin(), s.body_quaternion.end(), const_cast<dReal*>(dBodyGetQuaternion(I.body)));
+  std::copy(s.body_rotation.begin(), s.body_rotation.end(), const_cast<dReal*>(dBodyGetRotation(I.body)));
+  const auto& v = s.body_linear_velocity;
+  const auto& w = s.body_angular_velocity;
+  dBodySetLinearVel(I.body, v[0], v[1], v[2]);
+  dBodySetAngularVel(I.body, w[0], w[1], w[2]);
+  dBodySetForce(I.body, 0.0, 0.0, 0.0);
+  dBodySetTorque(I.body, 0.0, 0.0, 0.0);
+  dBodyEnable(I.body);
+  I.omega = s.rotor_speed;
+  I.medium = s.medium;
+  I.wind = s.wind;
+  I.current = s.current;
+  I.wind_rng.set_state(s.wind_rng);
+  I.current_rng.set_state(s.current_rng);
+  I.sensor_rng.set_state(s.sensor_rng);
+  I.step_count = s.step_count;
+  contact_ = s.contact;
+  state_ = s.state;
+  wrench_ = s.wrench;
 }
 
 RangeScan Simulator::range_scan() {
@@ -538,8 +600,9 @@ RangeScan Simulator::range_scan() {
   const dReal* qd = dBodyGetQuaternion(I.body);
   const Matrix3 R = Quaternion(qd[0], qd[1], qd[2], qd[3]).toRotationMatrix();
   const Vector3 o = Vector3(p[0], p[1], p[2]) + sensor_.mount_height * R.col(2);
-  // Per-medium sensor model, chosen by the mount point's height (lidar in air, sonar in water).
-  const bool water = o.z() <= 0.0;
+  // Per-medium sensor model, chosen by the mount point's height above the local surface (lidar
+  // in air, sonar in water).
+  const bool water = o.z() <= medium_model_->surface_height(o.x(), o.y(), state_.time);
   const double range_max = water ? sensor_.range_max_water : sensor_.range_max;
   const double noise = water ? sensor_.noise_std_water : sensor_.noise_std_air;
   const double oa[3] = {o.x(), o.y(), o.z()};

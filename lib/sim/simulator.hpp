@@ -1,6 +1,7 @@
 // HUAUV rigid-body simulator on ODE (SPEC §1-§3). `Simulator` owns one ODE world with the tank,
-// floor and risers of a Scenario, and one vehicle body. Parameters are immutable after
-// construction; `VehicleState` is the mutable data, readable at any time.
+// floor and risers of a Scenario, one vehicle body and a medium model (lib/sim/medium/,
+// docs/medium.md). Parameters are immutable after construction; `VehicleState` is the mutable
+// data, readable at any time, and `SimSnapshot` all of it, for snapshot() / restore().
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -8,7 +9,9 @@
 #include <cstdint>
 #include <memory>
 
+#include "common/rng.hpp"
 #include "config/params.hpp"
+#include "sim/medium/medium_model.hpp"
 
 namespace huauv {
 
@@ -30,9 +33,11 @@ struct VehicleState {
   Vector3 angular_velocity = Vector3::Zero();       // body frame
   Vector4 rotor_speed = Vector4::Zero();            // actual (lagged) rotor speeds, rad/s
   double submerged_fraction = 0.0;                  // 0 (air) .. 1 (fully under water), SPEC §2
+  double surface = 0.0;  // free-surface height at the body's (x, y), world z (0 without waves)
   Eigen::Vector2d wind = Eigen::Vector2d::Zero();   // current OU wind sample, world x-y, m/s
   Vector3 current = Vector3::Zero();                // water current, world, m/s
-  Medium medium() const { return position.z() > 0.0 ? Medium::air : Medium::water; }
+  // Air above the local surface, water at or below it.
+  Medium medium() const { return position.z() > surface ? Medium::air : Medium::water; }
   double yaw() const;
 };
 
@@ -42,12 +47,24 @@ struct RangeScan {
   double min() const;
 };
 
-// Per-physics-step breakdown of the medium (hydrodynamic) wrench, body axes, for tests.
-struct MediumWrench {
-  Vector3 buoyancy_world = Vector3::Zero();
-  Vector6 added_mass = Vector6::Zero();
-  Vector6 coriolis = Vector6::Zero();
-  Vector6 damping = Vector6::Zero();
+// Every mutable quantity of a Simulator (MuJoCo's mjData): restore(snapshot()) continues the
+// run bit-identically, on the same simulator or on another one built from the same parameters.
+struct SimSnapshot {
+  // The ODE body as ODE stores it; the rotation matrix too, so that restoring does not
+  // re-normalise the quaternion (which can change its last bit).
+  std::array<double, 3> body_position{};
+  std::array<double, 4> body_quaternion{};
+  std::array<double, 12> body_rotation{};
+  std::array<double, 3> body_linear_velocity{}, body_angular_velocity{};  // world
+  Vector4 rotor_speed = Vector4::Zero();  // motor filter state
+  MediumState medium;
+  Eigen::Vector2d wind = Eigen::Vector2d::Zero();
+  Vector3 current = Vector3::Zero();
+  Rng::State wind_rng, current_rng, sensor_rng;
+  long step_count = 0;
+  bool contact = false;
+  VehicleState state;
+  MediumWrench wrench;
 };
 
 class Simulator {
@@ -63,9 +80,12 @@ class Simulator {
   // sqrt(m g / (4 k_f)), filters cleared, and reseeds wind/current/sensor noise from `seed`.
   void reset(const Vector3& position, double yaw, std::uint64_t seed);
 
-  // One physics step of SimParams::physics_dt with the given commanded rotor speeds
-  // (motor lag, thrust, yaw torque, rotor drag, medium forces, wind, dWorldStep, contact check).
+  // One physics step of SimParams::physics_dt with the given commanded rotor speeds: the stages
+  // disturbances, medium, rotors, integrate, contacts (see simulator.cpp).
   void step(const Vector4& rotor_speed_command);
+
+  SimSnapshot snapshot() const;
+  void restore(const SimSnapshot& snapshot);
 
   const VehicleState& state() const { return state_; }
   // True when the vehicle's collision box touched a wall, the floor or a riser during any
@@ -75,8 +95,9 @@ class Simulator {
   RangeScan range_scan();
   const MediumWrench& last_medium_wrench() const { return wrench_; }
 
-  // Submerged volume of SPEC §2 for body-origin height z.
+  // Submerged volume of SPEC §2 for body-origin height z above a flat surface.
   static double submerged_volume(double z, const MediumParams& medium);
+  const MediumModel& medium_model() const { return *medium_model_; }
   double hover_rotor_speed() const;
 
   const Scenario& scenario() const { return scenario_; }
@@ -84,7 +105,18 @@ class Simulator {
 
  private:
   struct Impl;
+  struct Frame;
+  // The stages of step().
+  void advance_disturbances();
+  Frame read_body() const;
+  void medium_stage(const Frame& f);
+  void rotor_stage(const Vector4& rotor_speed_command, const Frame& f, Vector3& force_b, Vector3& torque_b);
+  void integrate(const Vector3& force_b, const Vector3& torque_b);
+  void detect_contacts();
+  void refresh_state();
+
   std::unique_ptr<Impl> impl_;
+  std::unique_ptr<const MediumModel> medium_model_;
   Scenario scenario_;
   SimParams sim_;
   VehicleParams vehicle_;
