@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iterator>
 
 #include "config/config.hpp"
 #include "sim/medium/fossen.hpp"
@@ -60,7 +61,13 @@ MediumWrench first_wrench(const MediumModel& m, const BodyState& b) {
 
 TEST(SimMediumModels, RegistryBuildsEveryConfigName) {
   // Every name the config accepts for medium.profile has a model, and names round-trip.
-  for (MediumProfile p : {MediumProfile::as_published, MediumProfile::physical}) {
+  const MediumProfile registered[] = {
+#define HUAUV_MEDIUM_VALUE(name) MediumProfile::name,
+      HUAUV_MEDIUM_MODELS(HUAUV_MEDIUM_VALUE)
+#undef HUAUV_MEDIUM_VALUE
+  };
+  EXPECT_EQ(std::size(registered), 2u);  // as_published, physical
+  for (MediumProfile p : registered) {
     auto m = make(p);
     ASSERT_NE(m, nullptr) << medium_profile_name(p);
     EXPECT_EQ(m->surface_height(1.0, 2.0, 3.0), 0.0);
