@@ -3,7 +3,7 @@
 # common, the RNG and the few-seed statistics of docs/statistics.md, sits below them all).
 function(huauv_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*/*.cpp)
   if(srcs)
     add_library(huauv_${name} STATIC ${srcs})
     target_include_directories(huauv_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
