@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs exactly the Debian 12 packages huauv needs to build, test and plot.
 # Skips packages that are already installed. Needs root (or sudo) only when something is missing.
+#   install_deps.sh           what building, quickstart and the suite without SLURM need
+#   install_deps.sh --slurm   also munge, SLURM 22.05 and Snakemake 7.21 for the workflow and for
+#                             the private one-node cluster of tests/slurm (docs/cluster.md)
 set -euo pipefail
 PKGS=(
   g++ cmake make pkg-config git
@@ -8,6 +11,12 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-h5py python3-numpy python3-yaml python3-scipy
 )
+# Optional group: the Snakemake workflow and the SLURM test (scripts/slurm_local.sh).
+if [ "${1:-}" = "--slurm" ]; then
+  PKGS+=(munge slurm-wlm snakemake procps)
+elif [ $# -gt 0 ]; then
+  echo "install_deps: unknown option '$1' (only --slurm)" >&2; exit 2
+fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -56,3 +56,11 @@ set_tests_properties(fewseed_stats_scipy PROPERTIES TIMEOUT 120)
 add_test(NAME plot_seeds_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_seeds_check.py ${CMAKE_BINARY_DIR}/plot_seeds_check)
 set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
+
+# profiles/slurm on a private one-node SLURM (scripts/slurm_local.sh): resources, the time-limit
+# signal, retries and resume, and a clean shutdown by PID. Needs root and `install_deps.sh --slurm`;
+# skipped (77) when not root. About 2-3 min, mostly the 1-minute SLURM time limit of the long job.
+add_test(NAME slurm_profile_local_cluster
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh ${CMAKE_BINARY_DIR}/slurm_test)
+set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 420 LABELS slurm
+                     SKIP_RETURN_CODE 77)

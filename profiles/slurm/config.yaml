@@ -1,0 +1,38 @@
+# Snakemake 7.21 profile for SLURM, generic cluster mode (docs/cluster.md says why not --slurm).
+#   snakemake --profile profiles/slurm [targets]
+# Each job is one sbatch submission with its own resources:
+#   threads -> --cpus-per-task, resources.mem_mb -> --mem (MB), resources.runtime -> --time (min),
+#   resources.slurm_signal_lead_s -> --signal=B:TERM@lead: SLURM sends SIGTERM that many seconds
+#   before the time limit (to within slurmctld's 30 s timer), huauv checkpoints and exits 130, and
+#   restart-times resubmits the job, which resumes from the checkpoint.
+# Partition, account and QOS come from the environment (SBATCH_PARTITION, SBATCH_ACCOUNT,
+# SBATCH_QOS), or add --partition=... etc. to the sbatch line below.
+cluster: >-
+  name=$(echo '{rule} {wildcards}' | tr -s ' /' '_-' | sed 's/_$//') &&
+  mkdir -p logs/slurm/{rule} &&
+  sbatch --parsable
+  --job-name=$name
+  --output=logs/slurm/{rule}/$name-%j.log
+  --cpus-per-task={threads}
+  --mem={resources.mem_mb}
+  --time={resources.runtime}
+  --signal=B:TERM@{resources.slurm_signal_lead_s}
+cluster-status: ../../scripts/slurm_status.py
+cluster-cancel: scancel
+jobscript: jobscript.sh
+default-resources:
+  - mem_mb=1000
+  - runtime=60
+  - slurm_signal_lead_s=120
+# A job that fails (also: interrupted at its time limit) is resubmitted up to 3 times.
+restart-times: 3
+rerun-incomplete: true
+# Shared file systems show a job's outputs to the submit host with a delay.
+latency-wait: 60
+# At most this many jobs queued or running at once, and a gentle pace on slurmctld.
+jobs: 100
+max-jobs-per-second: 5
+max-status-checks-per-second: 2
+local-cores: 1
+keep-going: true
+printshellcmds: true

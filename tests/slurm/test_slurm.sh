@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# profiles/slurm on a real one-node SLURM (scripts/slurm_local.sh): tests/slurm/Snakefile runs two
+# independent jobs, a job longer than its 1-minute time limit, and a job that needs all three.
+# The long job must get SLURM's SIGTERM before its limit (--signal=B:TERM@lead), checkpoint,
+# fail, be resubmitted by restart-times, resume, and end with the result of an uninterrupted
+# run. Afterwards the cluster is shut down by PID and nothing of it may be left running, also
+# when a check fails (trap). Usage: test_slurm.sh WORKDIR
+set -euo pipefail
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+W=$(realpath -m "${1:?usage: test_slurm.sh WORKDIR}")
+STEPS=130 DT=0.5 LEAD=5
+PY=/usr/bin/python3
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "test_slurm: SKIP: the private SLURM daemons run as root (run the suite as root)"; exit 77
+fi
+for c in munged slurmctld slurmd sbatch scontrol snakemake; do
+  command -v "$c" >/dev/null || { echo "test_slurm: FAIL: $c missing; run scripts/install_deps.sh --slurm"; exit 1; }
+done
+
+rm -rf "$W" && mkdir -p "$W"
+# The munge socket path must stay short (108 bytes for a Unix socket), so the cluster lives in /tmp.
+CL=$(mktemp -d /tmp/huauv-slurm.XXXXXX)
+fail() { echo "test_slurm: FAIL: $*"; exit 1; }
+cleanup() {
+  rc=$?
+  "$REPO/scripts/slurm_local.sh" down "$CL" || rc=1
+  left=$(pgrep -f -- "$CL" || true)
+  [ -z "$left" ] || { echo "test_slurm: FAIL: still running after down: $left"; rc=1; }
+  left=$(pgrep -f -- "$W/" || true)
+  [ -z "$left" ] || { echo "test_slurm: FAIL: job processes still running: $left"; kill -KILL $left 2>/dev/null; rc=1; }
+  cp -r "$CL/log" "$W/cluster-log" 2>/dev/null || true
+  rm -rf "$CL"
+  [ $rc -eq 0 ] && echo "test_slurm: PASS"
+  exit $rc
+}
+trap cleanup EXIT
+
+# Reference: the long job's result without any interruption (no sleeping needed).
+mkdir -p "$W/ref"
+$PY "$REPO/tests/slurm/counter.py" $STEPS 0 "$W/ref/ckpt.json" "$W/ref/events" "$W/ref/long.txt"
+
+t0=$SECONDS
+"$REPO/scripts/slurm_local.sh" up "$CL"
+export SLURM_CONF=$CL/slurm.conf
+t_up=$((SECONDS - t0))
+
+# Up to 5 restarts. SLURM sends the signal up to 60 s early (sbatch(1)); here it came 25-55 s
+# into each attempt, of which the start-up of Snakemake inside the job takes several seconds.
+mkdir -p "$W/run"
+t1=$SECONDS
+snakemake --profile "$REPO/profiles/slurm" -s "$REPO/tests/slurm/Snakefile" --directory "$W/run" \
+  --restart-times 5 --config steps=$STEPS dt=$DT lead=$LEAD >"$W/snakemake.log" 2>&1 ||
+  { tail -n 40 "$W/snakemake.log"; fail "snakemake through profiles/slurm failed (log: $W/snakemake.log)"; }
+t_run=$((SECONDS - t1))
+R=$W/run
+
+# The two parts ran as SLURM jobs on this node, and the final job saw all three outputs.
+for i in a b; do
+  grep -Eq "^part $i on [0-9]+ $(hostname -s)\$" "$R/out/part_$i.txt" || fail "part_$i did not run under SLURM: $(cat "$R/out/part_$i.txt")"
+done
+[ "$(cat "$R/out/part_a.txt" "$R/out/part_b.txt" "$R/out/long.txt")" = "$(cat "$R/out/final.txt")" ] || fail "final.txt is not the concatenation of its inputs"
+
+# The long job was interrupted, resumed where it stopped, and its result equals the reference.
+cmp -s "$W/ref/long.txt" "$R/out/long.txt" || fail "interrupted result $(cat "$R/out/long.txt") differs from uninterrupted $(cat "$W/ref/long.txt")"
+$PY - "$R/ckpt/long.events" $STEPS <<'PYEOF' || fail "events of the long job are wrong (see $R/ckpt/long.events)"
+import sys
+lines = open(sys.argv[1]).read().split("\n")[:-1]
+steps = int(sys.argv[2])
+starts = [l for l in lines if l.startswith("start")]
+terms = [int(l.split("step=")[1]) for l in lines if l.startswith("sigterm")]
+assert len(terms) >= 1, "never interrupted"
+assert len(starts) == len(terms) + 1, (starts, terms)
+# Each retry starts at the step its predecessor checkpointed.
+resumed = [int(s.split("step=")[1].split()[0]) for s in starts]
+assert resumed == [0] + terms, (resumed, terms)
+assert all(0 < t < steps for t in terms) and terms == sorted(terms)
+assert lines[-1] == f"finished step={steps}", lines[-1]
+print(f"test_slurm: long job interrupted {len(terms)}x at steps {terms}, resumed each time")
+PYEOF
+
+# Every interrupted attempt ended before its 1-minute limit (FAILED, not TIMEOUT), after the
+# job script had passed SLURM's signal on; the resources reached sbatch.
+for j in $(awk '/^sigterm/{print prev} {prev=$0}' "$R/ckpt/long.events" | sed 's/.*job=//'); do
+  info=$(scontrol show job -o "$j")
+  grep -q "JobState=FAILED" <<<"$info" || fail "attempt $j: $(grep -o 'JobState=[A-Z_]*' <<<"$info"), expected FAILED before the limit"
+  grep -q "TimeLimit=00:01:00" <<<"$info" || fail "attempt $j: no 1-minute time limit"
+  grep -q "SIGTERM from SLURM" "$R"/logs/slurm/long/long-"$j".log || fail "attempt $j: job script saw no SIGTERM (log logs/slurm/long/long-$j.log)"
+done
+jp=$(awk '{print $4}' "$R/out/part_a.txt")
+info=$(scontrol show job -o "$jp")
+for kv in "NumCPUs=1" "TimeLimit=00:01:00" "JobState=COMPLETED" "mem=200M"; do
+  grep -q "$kv" <<<"$info" || fail "part job $jp lacks $kv: $info"
+done
+[ "$("$REPO/scripts/slurm_status.py" "$jp")" = success ] || fail "slurm_status.py $jp is not success"
+echo "test_slurm: cluster up in ${t_up} s, workflow ${t_run} s"
