@@ -44,10 +44,24 @@ procs_under_dir() {
     anc+="$p "
     p=$(awk '/^PPid:/{print $2}' /proc/"$p"/status 2>/dev/null || true)
   done
-  find /proc/[0-9]*/fd /proc/[0-9]*/cwd -maxdepth 1 \( -lname "$D/*" -o -lname "$D" \) 2>/dev/null |
-    cut -d/ -f3 | sort -un | while read -r p; do
+  # (processes vanish while find reads /proc: its non-zero status means nothing)
+  { find /proc/[0-9]*/fd /proc/[0-9]*/cwd -maxdepth 1 \( -lname "$D/*" -o -lname "$D" \) 2>/dev/null || true; } |
+    cut -d/ -f3 | sort -un | with_descendants | while read -r p; do
       case "$anc" in *" $p "*) ;; *) echo "$p" ;; esac
     done
+}
+
+# The PIDs read on stdin and all their descendants (a job's `sleep` holds no file under DIR,
+# but its slurmstepd does).
+with_descendants() {
+  local seeds
+  seeds=$(cat)
+  [ -n "$seeds" ] || return 0
+  ps -e -o pid=,ppid= | awk -v seeds="$seeds" '
+    BEGIN { n = split(seeds, s); for (i = 1; i <= n; i++) stack[++top] = s[i] }
+    { kids[$2] = kids[$2] " " $1 }
+    END { while (top > 0) { p = stack[top--]; if (p in seen) continue; seen[p] = 1; print p
+            n = split(kids[p], c, " "); for (i = 1; i <= n; i++) stack[++top] = c[i] } }' | sort -un
 }
 
 free_port() { /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
@@ -179,8 +193,10 @@ down() {
   stop_pid slurmd
   stop_pid slurmctld
   # slurmstepd outlives slurmd by design; those of this cluster hold its spool sockets and logs.
-  left=$(procs_under_dir)
-  if [ -n "$left" ]; then kill -KILL $left 2>/dev/null || true; sleep 0.3; fi
+  local m
+  m=$(alive_pid "$D/run/munged.pid" || echo none)
+  left=$(procs_under_dir | grep -vx "$m" || true)
+  if [ -n "$left" ]; then log "killing leftover job processes: $(echo $left)"; kill -KILL $left 2>/dev/null || true; sleep 0.3; fi
   stop_pid munged
   left=$(procs_under_dir)
   for i in munged slurmctld slurmd; do [ -e "$D/run/$i.pid" ] && left+=" $i"; done
