@@ -27,12 +27,16 @@ UP_TIMEOUT=${SLURM_LOCAL_UP_TIMEOUT:-60}
 
 log() { echo "slurm_local: $*" >&2; }
 
-# PID from a pid file, if that process is alive (a stale file from a crash counts as none).
+# PID from a pid file DIR/run/NAME.pid, if that process is alive and is NAME: a stale file from
+# a crash, or one whose PID now belongs to another program, counts as none.
 alive_pid() {
-  local f=$1 pid
+  local f=$1 pid name
+  name=$(basename "$f" .pid)
   [ -s "$f" ] || return 1
   pid=$(tr -dc '0-9' <"$f")
-  [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null && echo "$pid"
+  [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null || return 1
+  tr '\0' ' ' </proc/"$pid"/cmdline 2>/dev/null | grep -q -- "$name" || return 1
+  echo "$pid"
 }
 
 # Processes (other than this script and its ancestors) holding a file or cwd under DIR:
