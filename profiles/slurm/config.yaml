@@ -17,7 +17,10 @@ cluster: >-
   --mem={resources.mem_mb}
   --time={resources.runtime}
   --signal=B:TERM@{resources.slurm_signal_lead_s}
-cluster-status: ../../scripts/slurm_status.py
+# Names relative to this profile directory (a symlink to scripts/slurm_status.py). Snakemake
+# takes a path relative to the current directory instead when one exists there, so the names
+# are ones that do not appear elsewhere in the repository.
+cluster-status: slurm_status.py
 cluster-cancel: scancel
 jobscript: jobscript.sh
 default-resources:

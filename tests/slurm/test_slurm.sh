@@ -49,6 +49,7 @@ t_up=$((SECONDS - t0))
 # into each attempt, of which the start-up of Snakemake inside the job takes several seconds.
 mkdir -p "$W/run"
 t1=$SECONDS
+cd "$W"
 snakemake --profile "$REPO/profiles/slurm" -s "$REPO/tests/slurm/Snakefile" --directory "$W/run" \
   --restart-times 5 --config steps=$STEPS dt=$DT lead=$LEAD >"$W/snakemake.log" 2>&1 ||
   { tail -n 40 "$W/snakemake.log"; fail "snakemake through profiles/slurm failed (log: $W/snakemake.log)"; }
