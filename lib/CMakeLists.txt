@@ -16,6 +16,13 @@ endfunction()
 
 huauv_module(common DEPS Eigen3::Eigen)
 huauv_module(config DEPS huauv_common yaml-cpp)
+# The built-in scenarios env1 and env2 are configs/scenarios/*.yaml, compiled in.
+file(READ ${CMAKE_SOURCE_DIR}/configs/scenarios/env1.yaml HUAUV_SCENARIO_ENV1)
+file(READ ${CMAKE_SOURCE_DIR}/configs/scenarios/env2.yaml HUAUV_SCENARIO_ENV2)
+configure_file(config/builtin_scenarios.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp @ONLY)
+target_sources(huauv_config PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_SOURCE_DIR}/configs/scenarios/env1.yaml ${CMAKE_SOURCE_DIR}/configs/scenarios/env2.yaml)
 huauv_module(sim DEPS huauv_config PkgConfig::ODE Eigen3::Eigen)
 huauv_module(control DEPS huauv_sim)
 huauv_module(env DEPS huauv_control)

@@ -2,8 +2,10 @@
 """Evaluates every checkpoint a training run kept (train.keep_checkpoints_every) on both test
 directions of its scenario, and summarises the success rate along training.
 
-  TRAIN_DIR/config.yaml            the run's resolved config (its scenario gives the test pair:
-                                   start -> target, and the reverse)
+  TRAIN_DIR/config.yaml            the run's resolved config: its scenario's named tests
+                                   air_water and water_air, flown with `huauv eval --test` (a
+                                   config written before named tests: start -> target, and the
+                                   reverse)
   TRAIN_DIR/checkpoints/ep*.bin    the kept checkpoints
 
 writes, into --out (default TRAIN_DIR/kept_eval):
@@ -67,10 +69,14 @@ def main():
     config = a.config or os.path.join(a.train_dir, "config.yaml")
     with open(config) as f:
         scen = yaml.safe_load(f)["scenario"]
-    start, target = scen["start"], scen["target"]
+    tests = scen.get("tests") or {}
+    if "air_water" in tests and "water_air" in tests:
+        pairs = [(d, tests[d]["start"], tests[d]["target"]) for d in ("air_water", "water_air")]
+    else:  # a config.yaml of a run trained before scenarios had named tests
+        start, target = scen["start"], scen["target"]
+        pairs = [(direction_name(s), s, t) for s, t in ((start, target), (target, start))]
     if a.mirror:
-        start, target = ([p[0], 0.0 - p[1], p[2]] for p in (start, target))
-    pairs = [(start, target), (target, start)]
+        pairs = [(d, *([p[0], 0.0 - p[1], p[2]] for p in (s, t))) for d, s, t in pairs]
     suffix = "_mirror" if a.mirror else ""
     out = a.out or os.path.join(a.train_dir, "kept_eval")
     os.makedirs(out, exist_ok=True)
@@ -79,13 +85,14 @@ def main():
     ran = 0
     for name in kept:
         episode = int(name[2:-4])
-        for s, t in pairs:
-            d = direction_name(s)
+        for d, s, t in pairs:
             h5 = os.path.join(out, f"ep{episode:05d}_{d}{suffix}.h5")
             if not complete(h5, a.trials):
+                # The named test when there is one; the mirror image has no name.
+                where = ["--test", d] if tests and not a.mirror else \
+                    ["--start", ",".join(map(str, s)), "--target", ",".join(map(str, t))]
                 cmd = [a.bin, "eval", config, "--checkpoint", os.path.join(ckpt_dir, name), "--trials", str(a.trials),
-                       "--seed", str(a.seed), "--start", ",".join(map(str, s)), "--target", ",".join(map(str, t)),
-                       "--no-trajectories", "--out", h5]
+                       "--seed", str(a.seed), *where, "--no-trajectories", "--out", h5]
                 r = subprocess.run(cmd, capture_output=True, text=True)
                 if r.returncode != 0:
                     sys.exit(f"eval_kept_checkpoints: {' '.join(cmd)} failed ({r.returncode}):\n{r.stdout}{r.stderr}")

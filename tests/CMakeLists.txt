@@ -39,6 +39,12 @@ add_test(NAME training_segments_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/training_segments_check.py)
 set_tests_properties(training_segments_check PROPERTIES TIMEOUT 60)
 
+# The configs/ reorganisation changed no experiment: every old config file resolves as its
+# replacement does (tests/config_layout_check.py).
+add_test(NAME config_layout_equivalence
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/config_layout_check.py $<TARGET_FILE:huauv>)
+set_tests_properties(config_layout_equivalence PROPERTIES TIMEOUT 60)
+
 # Bit-identity regression: dataset hashes of a fixed set of jobs against tests/golden/hashes.json
 # (update with `tests/golden/regress.py build/apps/huauv /tmp/g --update` when a change is meant
 # to alter results, and say so in the commit).

@@ -25,7 +25,7 @@ const std::string kSrc = HUAUV_SOURCE_DIR;
 using huauv::test::CmdResult;
 CmdResult run(const std::string& args) { return huauv::test::run_huauv(args); }
 fs::path tmp(const std::string& name) { return huauv::test::tmp_path("huauv_cli_", name); }
-std::string cfg(const std::string& name) { return kSrc + "/configs/" + name; }
+std::string cfg(const std::string& name) { return kSrc + "/configs/experiments/table2/" + name; }
 }  // namespace
 
 TEST(CliEval, LeeWaterToAirWritesTheDocumentedSchema) {

@@ -57,7 +57,7 @@ ExperimentConfig small_sac_config() {
   ExperimentConfig c = parse_config(kDefaultConfigYaml, "<default>");
   c.method = Method::sac;
   c.agent = small_params();
-  c.agent.critic_loss = "auto";
+  c.agent.critic_loss.reset();  // the method's default
   return c;
 }
 

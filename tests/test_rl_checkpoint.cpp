@@ -259,10 +259,10 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, Checkpoint, ::testing::Values(Method::ddpg,
 TEST(MakeAgent, RejectsLeeAndBadParams) {
   EXPECT_THROW(make_agent(Method::lee, AgentParams{}, 26, 3, 0), std::invalid_argument);
   AgentParams p = tiny();
-  p.critic_loss = "l1";
+  p.tau = 1.5;
   EXPECT_THROW(make_agent(Method::ddpg, p, 26, 3, 0), std::invalid_argument);
   p = tiny();
-  p.noise = "pink";
+  p.batch_size = 0;
   EXPECT_THROW(make_agent(Method::td3, p, 26, 3, 0), std::invalid_argument);
 }
 

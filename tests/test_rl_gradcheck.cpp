@@ -317,17 +317,15 @@ TEST(Td3Targets, SmoothedClippedDoubleQ) {
 
 }  // namespace
 
-// agent.critic_loss: "auto" keeps each method's paper loss (SPEC §6: DDPG Huber in the authors'
-// code, SAC MSE); an explicit value applies to every method.
+// agent.critic_loss left unset keeps each method's paper loss (SPEC §6: DDPG Huber in the
+// authors' code, SAC MSE); an explicit value applies to every method.
 TEST(CriticLoss, AutoIsPerMethodAndAnExplicitValueWins) {
   AgentParams p;
   EXPECT_EQ(resolve_critic_loss(p, Method::ddpg), LossKind::huber);
   EXPECT_EQ(resolve_critic_loss(p, Method::sac), LossKind::mse);
   EXPECT_EQ(resolve_critic_loss(p, Method::td3), LossKind::mse);
-  p.critic_loss = "huber";
+  p.critic_loss = CriticLoss::huber;
   EXPECT_EQ(resolve_critic_loss(p, Method::sac), LossKind::huber);
-  p.critic_loss = "mse";
+  p.critic_loss = CriticLoss::mse;
   EXPECT_EQ(resolve_critic_loss(p, Method::ddpg), LossKind::mse);
-  p.critic_loss = "l1";
-  EXPECT_THROW(resolve_critic_loss(p, Method::sac), std::invalid_argument);
 }

@@ -178,15 +178,20 @@ TEST(ResumeErrors, IdentityFromAnOlderBinaryMatchesWhenNewKeysAreDefault) {
     EXPECT_NE(at, std::string::npos) << line;
     return at == std::string::npos ? s : s.erase(at, line.size());
   };
-  const std::string older = without(without(identity, "  reference_speed: 0.0\n"), "  action_latency: 0.0\n");
+  const std::string older = without(without(identity, "  teleport_on_arrival: false\n"), "  action_latency: 0.0\n");
   EXPECT_TRUE(resume_config_matches(identity, c));
   EXPECT_TRUE(resume_config_matches(older, c));
   ExperimentConfig longer = c;
   longer.train.episodes = 999;  // the run length may change
   EXPECT_TRUE(resume_config_matches(older, longer));
+  ExperimentConfig teleported = c;
+  teleported.task.teleport_on_arrival = true;
+  EXPECT_FALSE(resume_config_matches(older, teleported));
+  // lee.reference_speed is read by the Lee baseline only, and its default moved from 0 to 0.25:
+  // it is no part of a training's identity.
   ExperimentConfig moved = c;
   moved.lee.reference_speed = 0.5;
-  EXPECT_FALSE(resume_config_matches(older, moved));
+  EXPECT_TRUE(resume_config_matches(older, moved));
   ExperimentConfig lagged = c;
   lagged.task.action_latency = 0.1;
   EXPECT_FALSE(resume_config_matches(older, lagged));

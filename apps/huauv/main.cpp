@@ -9,6 +9,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cmath>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -28,29 +29,40 @@ constexpr int kExitRuntime = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitInterrupted = 130;
 
-std::optional<huauv::Vector3> parse_point(const std::string& s, const std::string& flag) {
-  if (s.empty()) return std::nullopt;
-  std::stringstream ss(s);
-  std::string tok;
-  std::vector<double> v;
-  while (std::getline(ss, tok, ',')) {
-    try {
-      std::size_t pos = 0;
-      v.push_back(std::stod(tok, &pos));
-      if (pos != tok.size()) throw std::invalid_argument("");
-    } catch (const std::exception&) {
-      throw huauv::ConfigError(flag + ": expected X,Y,Z numbers, got '" + s + "'");
-    }
+// Every option that stands for a config key becomes an override of that key, so that its value
+// is checked exactly as in a file (and --set of the same key in the same way).
+struct Overrides {
+  std::vector<huauv::ConfigOverride> list;
+  void set_args(const std::vector<std::string>& args) {
+    for (const auto& a : args) list.push_back(huauv::parse_set_option(a));
   }
-  if (v.size() != 3) throw huauv::ConfigError(flag + ": expected X,Y,Z, got '" + s + "'");
-  return huauv::Vector3(v[0], v[1], v[2]);
+  void option(const std::string& flag, const std::optional<std::string>& v, const std::string& key) {
+    if (v) list.push_back({flag + " " + *v, key, *v});
+  }
+  // --start X,Y,Z as the YAML list [X,Y,Z].
+  void point(const std::string& flag, const std::optional<std::string>& v, const std::string& key) {
+    if (v) list.push_back({flag + " " + *v, key, "[" + *v + "]"});
+  }
+};
+
+// Loads CONFIG with the overrides; the literals "default" (Lee baseline) and "quick" (small
+// DDPG) are embedded.
+huauv::LoadedConfig load(const std::string& path, const std::vector<huauv::ConfigOverride>& ov) {
+  auto r = huauv::resolve_config(path, ov);
+  return {std::move(r.cfg), r.source};
 }
 
-// Loads CONFIG; the literals "default" (Lee baseline) and "quick" (small DDPG) are embedded.
-huauv::LoadedConfig load(const std::string& path) {
-  if (path == "default") return {huauv::parse_config(huauv::kDefaultConfigYaml, "<default>"), "<default>"};
-  if (path == "quick") return {huauv::parse_config(huauv::kQuickConfigYaml, "<quick>"), "<quick>"};
-  return {huauv::load_config(path), path};
+double parse_seconds(const std::string& s) {
+  double x = 0;
+  std::size_t pos = 0;
+  try {
+    x = std::stod(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != s.size() || !std::isfinite(x) || !(x > 0) || x > 3600)
+    throw huauv::UsageError("--seconds " + s + ": expected a number of seconds in (0, 3600]");
+  return x;
 }
 
 }  // namespace
@@ -67,53 +79,59 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "huauv " + huauv::version_string());
   app.require_subcommand(1);
 
+  std::vector<std::string> sets;
+  const std::string set_help = "override a config key, e.g. --set agent.tau=0.005 (repeatable; VALUE is YAML)";
+
   // --- eval
   auto* eval = app.add_subcommand("eval", "Run the Table II test protocol (N trials) and write an HDF5 file");
-  std::string eval_config, eval_out, eval_start, eval_target, eval_ckpt;
-  int eval_trials = -1;
-  std::optional<std::uint64_t> eval_seed;
+  std::string eval_config, eval_out, eval_ckpt;
+  std::optional<std::string> eval_trials, eval_seed, eval_start, eval_target, eval_test;
   bool eval_no_traj = false;
   eval->add_option("CONFIG", eval_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
-  eval->add_option("--trials", eval_trials, "number of trials (default: eval.trials, 100)")->check(CLI::PositiveNumber);
-  eval->add_option("--seed", eval_seed, "trial i uses seed S+i (default: config seed)");
+  eval->add_option("--trials", eval_trials, "number of trials (eval.trials, default 100)");
+  eval->add_option("--seed", eval_seed, "trial i uses seed S+i (seed, default 0)");
   eval->add_option("--out", eval_out, "HDF5 output file (default: eval.h5)");
-  eval->add_option("--start", eval_start, "override start X,Y,Z");
-  eval->add_option("--target", eval_target, "override target X,Y,Z");
+  eval->add_option("--test", eval_test, "fly the scenario's named test (scenario.test), e.g. air_water or water_air");
+  eval->add_option("--start", eval_start, "start X,Y,Z (scenario.start)");
+  eval->add_option("--target", eval_target, "target X,Y,Z (scenario.target)");
   eval->add_option("--checkpoint", eval_ckpt, "trained agent checkpoint (ddpg, sac, td3)");
   eval->add_flag("--no-trajectories", eval_no_traj, "skip per-step trajectories");
+  eval->add_option("--set", sets, set_help);
 
   // --- train
   auto* train = app.add_subcommand("train", "Train a DDPG, SAC or TD3 agent (SPEC §5 protocol)");
   std::string train_config, train_out = "run";
-  int train_episodes = -1;
-  std::optional<int> train_keep_every;
-  std::optional<std::uint64_t> train_seed;
+  std::optional<std::string> train_episodes, train_keep_every, train_seed;
   bool train_resume = false;
   train->add_option("CONFIG", train_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
-  train->add_option("--episodes", train_episodes, "episodes (default: train.episodes)")->check(CLI::PositiveNumber);
-  train->add_option("--seed", train_seed, "seed (default: config seed)");
+  train->add_option("--episodes", train_episodes, "episodes (train.episodes)");
+  train->add_option("--seed", train_seed, "seed (seed, default 0)");
   train->add_option("--out", train_out, "output directory");
   train->add_flag("--resume", train_resume, "continue from the last checkpoint in --out");
   train->add_option("--keep-checkpoints-every", train_keep_every,
-                    "also keep OUT/checkpoints/epNNNNN.bin every N episodes, 0 = none (default: "
-                    "train.keep_checkpoints_every); an output option, so a resume may change it")
-      ->check(CLI::NonNegativeNumber);
+                    "also keep OUT/checkpoints/epNNNNN.bin every N episodes, 0 = none "
+                    "(train.keep_checkpoints_every); an output option, so a resume may change it");
+  train->add_option("--set", sets, set_help);
 
   // --- config show
   auto* config = app.add_subcommand("config", "Config utilities");
   config->require_subcommand(1);
   auto* show = config->add_subcommand("show", "Print the fully resolved config");
   std::string show_config;
+  bool show_sources = false;
   show->add_option("CONFIG", show_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
+  show->add_flag("--sources", show_sources, "name the file, option or default that set each key");
+  show->add_option("--set", sets, set_help);
 
   // --- bench
   auto* bench = app.add_subcommand("bench", "Measure update, inference and env throughput");
   std::string bench_config = "default";
   bool bench_json = false;
-  double bench_seconds = 1.0;
+  std::string bench_seconds = "1";
   bench->add_option("CONFIG", bench_config, "experiment YAML whose networks and batch are used");
   bench->add_flag("--json", bench_json, "print JSON");
-  bench->add_option("--seconds", bench_seconds, "time per measurement")->check(CLI::PositiveNumber);
+  bench->add_option("--seconds", bench_seconds, "time per measurement, in (0, 3600]");
+  bench->add_option("--set", sets, set_help);
 
   // --- report
   auto* report = app.add_subcommand("report", "Write Table II (md, csv) and provenance from a run directory");
@@ -128,30 +146,39 @@ int main(int argc, char** argv) {
   }
 
   try {
+    Overrides ov;
+    ov.set_args(sets);
     if (*show) {
-      auto c = load(show_config);
-      std::cout << huauv::dump_config(c.cfg);
+      const auto r = huauv::resolve_config(show_config, ov.list);
+      std::cout << (show_sources ? huauv::dump_sources(r) : huauv::dump_config(r.cfg));
       return kExitOk;
     }
     if (*eval) {
-      auto c = load(eval_config);
+      if (eval_test && (eval_start || eval_target))
+        throw huauv::UsageError("--test " + *eval_test + ": cannot be combined with --start or --target (the test sets both)");
+      ov.option("--trials", eval_trials, "eval.trials");
+      ov.option("--seed", eval_seed, "seed");
+      ov.option("--test", eval_test, "scenario.test");
+      ov.point("--start", eval_start, "scenario.start");
+      ov.point("--target", eval_target, "scenario.target");
+      const auto c = load(eval_config, ov.list);
       huauv::EvalCommand cmd;
-      cmd.trials = eval_trials > 0 ? eval_trials : c.cfg.eval.trials;
-      cmd.seed = eval_seed.value_or(c.cfg.seed);
+      cmd.trials = c.cfg.eval.trials;
+      cmd.seed = c.cfg.seed;
       cmd.out = eval_out.empty() ? "eval.h5" : eval_out;
-      cmd.start = parse_point(eval_start, "--start");
-      cmd.target = parse_point(eval_target, "--target");
       cmd.checkpoint = eval_ckpt;
       cmd.record_trajectories = !eval_no_traj;
       const int rc = huauv::run_eval_command(c, cmd, g_stop, std::cout);
       return rc == 0 ? kExitOk : (rc == 130 ? kExitInterrupted : rc);
     }
     if (*train) {
-      auto c = load(train_config);
+      ov.option("--episodes", train_episodes, "train.episodes");
+      ov.option("--seed", train_seed, "seed");
+      ov.option("--keep-checkpoints-every", train_keep_every, "train.keep_checkpoints_every");
+      const auto c = load(train_config, ov.list);
       huauv::TrainCommand cmd;
-      if (train_keep_every) c.cfg.train.keep_checkpoints_every = *train_keep_every;
-      cmd.episodes = train_episodes > 0 ? train_episodes : c.cfg.train.episodes;
-      cmd.seed = train_seed.value_or(c.cfg.seed);
+      cmd.episodes = c.cfg.train.episodes;
+      cmd.seed = c.cfg.seed;
       cmd.out = train_out;
       cmd.resume = train_resume;
       const int rc = huauv::run_train_command(c, cmd, g_stop, std::cout);
@@ -159,8 +186,9 @@ int main(int argc, char** argv) {
     }
     if (*report) return huauv::run_report_command(report_dir, std::cout);
     if (*bench) {
-      auto c = load(bench_config);
-      return huauv::run_bench_command(c, bench_seconds, bench_json, std::cout);
+      const double seconds = parse_seconds(bench_seconds);
+      const auto c = load(bench_config, ov.list);
+      return huauv::run_bench_command(c, seconds, bench_json, std::cout);
     }
   } catch (const huauv::ConfigError& e) {
     std::cerr << "huauv: config error: " << e.what() << "\n";

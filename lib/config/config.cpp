@@ -1,5 +1,11 @@
-// Config parsing, dumping and validation. One field list per struct (`fields(v, s)`) drives the
-// parser, the dumper and the unknown-key check, so a key exists in exactly one place.
+// Config composition, parsing, dumping and validation. A config is resolved in three stages:
+//   1. compose: the file, its `base:` files (depth first, in order) and the command-line
+//      overrides are merged into one YAML tree; every key remembers the file (or option) that
+//      set it last (Origin), for messages and `config show --sources`;
+//   2. parse: one field list per struct (`fields(v, s)`) drives the parser, the dumper and the
+//      unknown-key check, so a key exists in exactly one place;
+//   3. resolve: the keys a config leaves to the method (agent.tau, agent.critic_loss) and the
+//      scenario's named test are filled in, and the cross-field rules are checked.
 #include "config/config.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -17,11 +23,10 @@
 namespace huauv {
 
 const char* const kDefaultConfigYaml =
-    "# huauv embedded default: Lee baseline, env 1, air -> water (SPEC §5 Table II), on a 0.25 m/s\n"
-    "# trajectory reference (the SPEC §4 step reference, reference_speed 0, overshoots the floor)\n"
+    "# huauv embedded default: Lee baseline, env 1, air -> water (SPEC §5 Table II), on the default\n"
+    "# 0.25 m/s trajectory reference (lee.reference_speed 0, the SPEC §4 step, overshoots the floor)\n"
     "scenario: env1\n"
-    "method: lee\n"
-    "lee: {reference_speed: 0.25}\n";
+    "method: lee\n";
 
 const char* const kQuickConfigYaml =
     "# huauv embedded quick experiment: a small DDPG agent on env 1 (minutes on a laptop)\n"
@@ -57,6 +62,8 @@ const EnumNames<MediumProfile> kProfiles{{{"as_published", MediumProfile::as_pub
 const EnumNames<CurrentModel> kCurrents{{{"none", CurrentModel::none},
                                          {"constant", CurrentModel::constant},
                                          {"ou", CurrentModel::ou}}};
+const EnumNames<CriticLoss> kCriticLosses{{{"huber", CriticLoss::huber}, {"mse", CriticLoss::mse}}};
+const EnumNames<AgentNoise> kNoises{{{"ou", AgentNoise::ou}, {"gaussian", AgentNoise::gaussian}}};
 const EnumNames<Method> kMethods{{{"lee", Method::lee},
                                   {"ddpg", Method::ddpg},
                                   {"sac", Method::sac},
@@ -111,19 +118,60 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Where each key of the composed tree came from.
+struct Origin {
+  std::string chain;  // "a.yaml includes b.yaml", "--set agent.tau=abc", "default (scenario env1)"
+  std::string file;   // the last link of the chain: the file or option that set the key
+  YAML::Mark mark;    // of the key in that file (null for options and defaults)
+  int seq = 0;        // layers applied later have larger numbers
+};
+using Origins = std::map<std::string, Origin>;
+
+// "a.b[2].c" -> "a.b" ... : the key path of the nearest map entry, for Origin lookup.
+const Origin* find_origin(const Origins& o, std::string key) {
+  const auto br = key.find('[');
+  if (br != std::string::npos) key.resize(br);
+  while (!key.empty()) {
+    const auto it = o.find(key);
+    if (it != o.end()) return &it->second;
+    const auto dot = key.rfind('.');
+    if (dot == std::string::npos) break;
+    key.resize(dot);
+  }
+  return nullptr;
+}
+
+// "file:line:col: key" for a message, from the key's origin (or `fallback` when it has none).
+std::string locate(const Origins* o, const std::string& fallback, const std::string& key, const YAML::Mark& node_mark) {
+  const Origin* org = o ? find_origin(*o, key) : nullptr;
+  std::ostringstream s;
+  if (!org) {
+    s << fallback;
+    if (node_mark.line >= 0) s << ":" << (node_mark.line + 1) << ":" << (node_mark.column + 1);
+  } else {
+    s << org->chain;
+    const YAML::Mark& m = node_mark.line >= 0 ? node_mark : org->mark;
+    if (m.line >= 0) s << ":" << (m.line + 1) << ":" << (m.column + 1);
+  }
+  s << ": " << key;
+  return s.str();
+}
+
+struct ParseContext {
+  std::string source;              // the top-level file, for keys without an origin
+  const Origins* origins = nullptr;
+  bool legacy = false;             // a stored config of an older binary: accept its sentinels
+};
+
+// ---------------------------------------------------------------------------------------------
 // Parser visitor: reads fields from a YAML map, records which keys it consumed.
 class Parser {
  public:
-  Parser(YAML::Node node, std::string prefix, const std::string& source,
-         std::map<std::string, YAML::Mark>* marks)
-      : node_(std::move(node)), prefix_(std::move(prefix)), source_(source), marks_(marks) {}
+  Parser(YAML::Node node, std::string prefix, const ParseContext& ctx)
+      : node_(std::move(node)), prefix_(std::move(prefix)), ctx_(ctx) {}
 
   [[noreturn]] void fail(const YAML::Mark& m, const std::string& key, const std::string& msg) const {
-    std::ostringstream o;
-    o << source_;
-    if (m.line >= 0) o << ":" << (m.line + 1) << ":" << (m.column + 1);
-    o << ": " << key << ": " << msg;
-    throw ConfigError(o.str());
+    throw ConfigError(locate(ctx_.origins, ctx_.source, key, m) + ": " + msg);
   }
 
   std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
@@ -133,15 +181,12 @@ class Parser {
     known_.push_back(key);
     if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     for (auto it = node_.begin(); it != node_.end(); ++it) {
-      if (it->first.Scalar() == key) {
-        if (marks_) (*marks_)[full(key)] = it->first.Mark();
-        return it->second;
-      }
+      if (it->first.Scalar() == key) return it->second;
     }
     return YAML::Node(YAML::NodeType::Undefined);
   }
 
-  double number(const YAML::Node& n, const std::string& key, const Range& r) const {
+  double number(const YAML::Node& n, const std::string& key, const Range& r, const std::string& hint = "") const {
     if (!n.IsScalar()) fail(n.Mark(), key, std::string("expected a number, got a ") + kind(n));
     double x;
     try {
@@ -150,7 +195,7 @@ class Parser {
       fail(n.Mark(), key, "expected a number, got '" + n.Scalar() + "'");
     }
     if (!std::isfinite(x)) fail(n.Mark(), key, "must be finite, got '" + n.Scalar() + "'");
-    if (!in_range(x, r)) fail(n.Mark(), key, "must be " + range_text(r) + ", got " + n.Scalar());
+    if (!in_range(x, r)) fail(n.Mark(), key, "must be " + range_text(r) + ", got " + n.Scalar() + hint);
     return x;
   }
 
@@ -167,6 +212,19 @@ class Parser {
     const YAML::Node n = take(key);
     if (n) x = number(n, full(key), r);
   }
+  // A key whose default depends on the method (agent.tau): left unset when absent. Older
+  // binaries wrote -1 for "the method's default"; a stored config of theirs still reads.
+  void operator()(const std::string& key, std::optional<double>& x, const Range& r) {
+    const YAML::Node n = take(key);
+    if (!n) return;
+    if (ctx_.legacy && n.IsScalar()) {
+      try {
+        if (n.as<double>() < 0) return;
+      } catch (const YAML::Exception&) {
+      }
+    }
+    x = number(n, full(key), r, " (leave " + full(key) + " out for the method's default)");
+  }
   void operator()(const std::string& key, int& x, const Range& r = any) {
     const YAML::Node n = take(key);
     if (!n) return;
@@ -180,10 +238,11 @@ class Parser {
     if (!n.IsScalar()) fail(n.Mark(), full(key), std::string("expected an integer, got a ") + kind(n));
     try {
       const std::string s = n.Scalar();
-      if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) throw std::invalid_argument("");
+      if (s.empty() || s.size() > 20 || s.find_first_not_of("0123456789") != std::string::npos)
+        throw std::invalid_argument("");
       x = std::stoull(s);
     } catch (const std::exception&) {
-      fail(n.Mark(), full(key), "expected a non-negative integer, got '" + n.Scalar() + "'");
+      fail(n.Mark(), full(key), "expected a non-negative integer below 2^64, got '" + n.Scalar() + "'");
     }
   }
   void operator()(const std::string& key, bool& x, const Range& = any) {
@@ -196,31 +255,38 @@ class Parser {
       fail(n.Mark(), full(key), "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string(kind(n))) + "'");
     }
   }
-  void operator()(const std::string& key, std::string& x, const std::vector<std::string>& allowed = {}) {
+  void operator()(const std::string& key, std::string& x) {
     const YAML::Node n = take(key);
     if (!n) return;
-    if (!n.IsScalar()) fail(n.Mark(), full(key), std::string("expected a string, got a ") + kind(n));
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), n.Scalar()) == allowed.end()) {
-      std::string opts;
-      for (const auto& a : allowed) opts += (opts.empty() ? "" : ", ") + a;
-      fail(n.Mark(), full(key), "must be one of " + opts + ", got '" + n.Scalar() + "'");
+    if (n.IsNull()) {
+      x.clear();
+      return;
     }
+    if (!n.IsScalar()) fail(n.Mark(), full(key), std::string("expected a string, got a ") + kind(n));
     x = n.Scalar();
+  }
+  template <class E>
+  E enum_value(const YAML::Node& n, const std::string& key, const EnumNames<E>& names, const std::string& hint = "") const {
+    if (!n.IsScalar()) fail(n.Mark(), key, std::string("expected a string, got a ") + kind(n));
+    std::string opts;
+    for (const auto& [name, val] : names.names) {
+      if (n.Scalar() == name) return val;
+      opts += (opts.empty() ? "" : ", ") + std::string(name);
+    }
+    fail(n.Mark(), key, "must be one of " + opts + ", got '" + n.Scalar() + "'" + hint);
   }
   template <class E>
   void operator()(const std::string& key, E& x, const EnumNames<E>& names) {
     const YAML::Node n = take(key);
+    if (n) x = enum_value(n, full(key), names);
+  }
+  // A mode whose default depends on the method (agent.critic_loss); older binaries wrote `auto`.
+  template <class E>
+  void operator()(const std::string& key, std::optional<E>& x, const EnumNames<E>& names) {
+    const YAML::Node n = take(key);
     if (!n) return;
-    if (!n.IsScalar()) fail(n.Mark(), full(key), std::string("expected a string, got a ") + kind(n));
-    std::string opts;
-    for (const auto& [name, val] : names.names) {
-      if (n.Scalar() == name) {
-        x = val;
-        return;
-      }
-      opts += (opts.empty() ? "" : ", ") + std::string(name);
-    }
-    fail(n.Mark(), full(key), "must be one of " + opts + ", got '" + n.Scalar() + "'");
+    if (ctx_.legacy && n.IsScalar() && n.Scalar() == "auto") return;
+    x = enum_value(n, full(key), names, " (leave " + full(key) + " out for the method's default)");
   }
   template <std::size_t N>
   void operator()(const std::string& key, std::array<double, N>& x, const Range& r = any) {
@@ -239,6 +305,26 @@ class Parser {
       const double d = number(n[i], full(key) + "[" + std::to_string(i) + "]", r);
       if (d != std::floor(d)) fail(n[i].Mark(), full(key), "expected integers");
       x.push_back(static_cast<int>(d));
+    }
+  }
+  // Named tests: a mapping of name -> {start, target}.
+  void operator()(const std::string& key, std::vector<ScenarioTest>& v) {
+    const YAML::Node n = take(key);
+    if (!n) return;
+    if (!n.IsMap()) fail(n.Mark(), full(key), std::string("expected a mapping of test names, got a ") + kind(n));
+    v.clear();
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      ScenarioTest t;
+      t.name = it->first.Scalar();
+      const std::string k = full(key) + "." + t.name;
+      if (!it->second.IsMap()) fail(it->second.Mark(), k, "expected a mapping with start and target");
+      Parser sub(it->second, k, ctx_);
+      const YAML::Node s = sub.take("start"), g = sub.take("target");
+      if (!s || !g) fail(it->first.Mark(), k, "needs both start and target");
+      sub("start", t.start);
+      sub("target", t.target);
+      sub.check_unknown();
+      v.push_back(t);
     }
   }
   // A nested struct.
@@ -271,15 +357,12 @@ class Parser {
     }
   }
 
-  const std::string& source() const { return source_; }
-  std::map<std::string, YAML::Mark>* marks() const { return marks_; }
-  const std::string& prefix() const { return prefix_; }
+  const ParseContext& ctx() const { return ctx_; }
 
  private:
   YAML::Node node_;
   std::string prefix_;
-  const std::string& source_;
-  std::map<std::string, YAML::Mark>* marks_;
+  const ParseContext& ctx_;
   std::vector<std::string> known_;
 };
 
@@ -292,13 +375,33 @@ class Dumper {
   void operator()(const std::string& key, int& x, const Range& = any) { e_ << YAML::Key << key << YAML::Value << x; }
   void operator()(const std::string& key, std::uint64_t& x, const Range& = any) { e_ << YAML::Key << key << YAML::Value << x; }
   void operator()(const std::string& key, bool& x, const Range& = any) { e_ << YAML::Key << key << YAML::Value << x; }
-  void operator()(const std::string& key, std::string& x, const std::vector<std::string>& = {}) {
-    e_ << YAML::Key << key << YAML::Value << x;
+  void operator()(const std::string& key, std::string& x) {
+    e_ << YAML::Key << key << YAML::Value;
+    if (x.empty()) e_ << YAML::SingleQuoted << "";
+    else e_ << x;
+  }
+  // Optional keys are resolved before dumping (dump_config); an unset one is left out.
+  void operator()(const std::string& key, std::optional<double>& x, const Range& = any) {
+    if (x) (*this)(key, *x);
   }
   template <class E>
   void operator()(const std::string& key, E& x, const EnumNames<E>& names) {
     for (const auto& [name, val] : names.names)
       if (val == x) e_ << YAML::Key << key << YAML::Value << name;
+  }
+  template <class E>
+  void operator()(const std::string& key, std::optional<E>& x, const EnumNames<E>& names) {
+    if (x) (*this)(key, *x, names);
+  }
+  void operator()(const std::string& key, std::vector<ScenarioTest>& v) {
+    e_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    for (auto& t : v) {
+      e_ << YAML::Key << t.name << YAML::Value << YAML::Flow << YAML::BeginMap;
+      (*this)("start", t.start);
+      (*this)("target", t.target);
+      e_ << YAML::EndMap;
+    }
+    e_ << YAML::EndMap;
   }
   template <std::size_t N>
   void operator()(const std::string& key, std::array<double, N>& x, const Range& = any) {
@@ -348,6 +451,8 @@ void scenario_fields(V& v, Scenario& s) {
   v("start", s.start);
   v("start_yaw", s.start_yaw, Range{-M_PI, M_PI});
   v("target", s.target);
+  v("tests", s.tests);
+  v("test", s.test);
 }
 template <class V>
 void fields(V& v, SimParams& p) {
@@ -457,15 +562,15 @@ void fields(V& v, AgentParams& p) {
   v("critic_lr", p.critic_lr, positive);
   v("alpha_lr", p.alpha_lr, nonneg);
   v("gamma", p.gamma, unit);
-  v("tau", p.tau, Range{-1.0, 1.0});
+  v("tau", p.tau, unit);
   v("batch_size", p.batch_size, Range{1, 1e6});
   v("buffer_size", p.buffer_size, Range{1, 1e8});
   v("warmup", p.warmup, nonneg);
   v("updates_per_step", p.updates_per_step, nonneg);
   v("arrival_repeats", p.arrival_repeats, Range{1, 100});
   v("grad_clip", p.grad_clip, nonneg);
-  v("critic_loss", p.critic_loss, std::vector<std::string>{"auto", "huber", "mse"});
-  v("noise", p.noise, std::vector<std::string>{"ou", "gaussian"});
+  v("critic_loss", p.critic_loss, kCriticLosses);
+  v("noise", p.noise, kNoises);
   v("noise_theta", p.noise_theta, nonneg);
   v("noise_sigma", p.noise_sigma, nonneg);
   v("noise_sigma_min", p.noise_sigma_min, nonneg);
@@ -526,7 +631,7 @@ void Parser::section(const std::string& key, S& s) {
   const YAML::Node n = take(key);
   if (!n) return;
   if (!n.IsMap()) fail(n.Mark(), full(key), std::string("expected a mapping, got a ") + kind(n));
-  Parser sub(n, full(key), source_, marks_);
+  Parser sub(n, full(key), ctx_);
   visit_struct(sub, s);
   sub.check_unknown();
 }
@@ -539,7 +644,7 @@ void Parser::list(const std::string& key, std::vector<S>& v) {
   for (std::size_t i = 0; i < n.size(); ++i) {
     S s{};
     if constexpr (std::is_same_v<S, Riser>) s = Riser{};
-    Parser sub(n[i], full(key) + "[" + std::to_string(i) + "]", source_, marks_);
+    Parser sub(n[i], full(key) + "[" + std::to_string(i) + "]", ctx_);
     if (!n[i].IsMap()) sub.fail(n[i].Mark(), full(key) + "[" + std::to_string(i) + "]", "expected a mapping");
     visit_struct(sub, s);
     sub.check_unknown();
@@ -594,63 +699,237 @@ bool blank(const std::string& text) {
   return true;
 }
 
-// Resolves `scenario:` — a name (env1, env2), a scenario file, or a mapping {base: ..., overrides}.
-Scenario resolve_scenario(const YAML::Node& n, const std::string& source, const std::string& base_dir,
-                          std::map<std::string, YAML::Mark>* marks, int depth);
+// ---------------------------------------------------------------------------------------------
+// Composition: files, their bases and the overrides merged into one tree.
 
-Scenario named_scenario(const YAML::Node& name_node, const std::string& source, const std::string& base_dir,
-                        int depth) {
-  const std::string name = name_node.Scalar();
-  if (name == "env1") return scenario_env1();
-  if (name == "env2") return scenario_env2();
-  if (depth > 8) throw ConfigError(source + ": scenario files include each other too deeply");
-  std::filesystem::path p(name);
-  if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-  std::error_code ec;
-  if (!std::filesystem::exists(p, ec)) {
-    std::ostringstream o;
-    o << source << ":" << (name_node.Mark().line + 1) << ":" << (name_node.Mark().column + 1)
-      << ": scenario: '" << name << "' is not env1, env2 or an existing scenario file (looked for " << p.string() << ")";
-    throw ConfigError(o.str());
-  }
-  const std::string text = read_file(p.string(), "scenario file");
-  if (blank(text)) throw ConfigError(p.string() + ": scenario file is empty");
-  const YAML::Node root = load_yaml(text, p.string());
-  Scenario s = resolve_scenario(root, p.string(), p.parent_path().string(), nullptr, depth + 1);
-  if (!root.IsMap() || !root["name"]) s.name = p.stem().string();
+// Old flat configs/ names -> their replacements (docs/configs.md), for the not-found message.
+const std::pair<const char*, const char*> kMovedConfigs[] = {
+    {"env1.yaml", "configs/scenarios/env1.yaml"},
+    {"env2.yaml", "configs/scenarios/env2.yaml"},
+    {"ddpg_small_env1.yaml", "configs/experiments/table2/ddpg_env1.yaml"},
+    {"ddpg_small_env2.yaml", "configs/experiments/table2/ddpg_env2.yaml"},
+    {"sac_r025_huber_env1.yaml", "configs/experiments/table2/sac_env1.yaml"},
+    {"sac_r025_huber_env2.yaml", "configs/experiments/table2/sac_env2.yaml"},
+    {"lee_env1_air_water.yaml", "configs/experiments/table2/lee_env1_air_water.yaml"},
+    {"lee_env1_water_air.yaml", "configs/experiments/table2/lee_env1_water_air.yaml"},
+    {"lee_env2_air_water.yaml", "configs/experiments/table2/lee_env2_air_water.yaml"},
+    {"lee_env2_water_air.yaml", "configs/experiments/table2/lee_env2_water_air.yaml"},
+    {"ddpg_code_env1.yaml", "configs/experiments/table2/code/ddpg_env1.yaml"},
+    {"ddpg_code_env2.yaml", "configs/experiments/table2/code/ddpg_env2.yaml"},
+    {"sac_code_env1.yaml", "configs/experiments/table2/code/sac_env1.yaml"},
+    {"sac_code_env2.yaml", "configs/experiments/table2/code/sac_env2.yaml"},
+    {"ddpg_env1.yaml", "configs/experiments/table2/paper/ddpg_env1.yaml"},
+    {"ddpg_env2.yaml", "configs/experiments/table2/paper/ddpg_env2.yaml"},
+    {"sac_env1.yaml", "configs/experiments/table2/paper/sac_env1.yaml"},
+    {"sac_env2.yaml", "configs/experiments/table2/paper/sac_env2.yaml"},
+    {"sac_r025_env1.yaml", "configs/experiments/ablations/sac_mse_env1.yaml"},
+    {"sac_r025_env2.yaml", "configs/experiments/ablations/sac_mse_env2.yaml"},
+    {"sac_r025_alpha005_env2.yaml", "configs/experiments/ablations/sac_mse_alpha005_env2.yaml"},
+    {"sac_r025_sparse_env1.yaml", "configs/experiments/ablations/sac_mse_sparse_env1.yaml"},
+    {"sac_r025_sparse_env2.yaml", "configs/experiments/ablations/sac_mse_sparse_env2.yaml"},
+    {"ddpg_small_r025_env2.yaml", "configs/experiments/ablations/ddpg_r025_env2.yaml"},
+    {"ddpg_small_sparse_env2.yaml", "configs/experiments/ablations/ddpg_sparse_env2.yaml"},
+};
+
+std::string moved_hint(const std::filesystem::path& p) {
+  if (p.parent_path().filename() != "configs") return "";
+  const std::string name = p.filename().string();
+  for (const auto& [old_name, now] : kMovedConfigs)
+    if (name == old_name)
+      return "; configs/ was reorganised by purpose: configs/" + name + " is now " + now + " (docs/configs.md)";
+  return "; configs/ was reorganised into scenarios/, agents/ and experiments/ (docs/configs.md maps old paths to new)";
+}
+
+}  // namespace
+
+namespace detail {
+// configs/scenarios/env1.yaml and env2.yaml, compiled in (lib/config/builtin_scenarios.cpp.in).
+extern const char* const kScenarioEnv1Yaml;
+extern const char* const kScenarioEnv2Yaml;
+}  // namespace detail
+
+namespace {
+
+struct Tree {
+  YAML::Node root{YAML::NodeType::Map};
+  Origins origins;
+  int seq = 0;
+};
+
+// A file (or option) being merged: its chain for messages and its directory for relative paths.
+struct Where {
+  std::string chain, file;
+  std::filesystem::path dir;
+  bool has_lines = true;
+};
+
+std::string join_chain(const std::string& chain, const std::string& next) {
+  return chain.empty() ? next : chain + " includes " + next;
+}
+
+std::string at(const Where& w, const YAML::Mark& m) {
+  std::string s = w.chain;
+  if (w.has_lines && m.line >= 0) s += ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
   return s;
 }
 
-Scenario resolve_scenario(const YAML::Node& n, const std::string& source, const std::string& base_dir,
-                          std::map<std::string, YAML::Mark>* marks, int depth) {
-  Parser top(YAML::Node(), "", source, marks);
-  if (!n) return scenario_env1();
-  if (n.IsScalar()) return named_scenario(n, source, base_dir, depth);
-  if (!n.IsMap()) top.fail(n.Mark(), "scenario", "expected env1, env2, a scenario file, or a mapping");
-  Parser p(n, "scenario", source, marks);
-  Scenario s = scenario_env1();
-  std::string base;
-  const YAML::Node b = p.take("base");
-  if (b) {
-    if (!b.IsScalar()) p.fail(b.Mark(), "scenario.base", "expected env1, env2 or a scenario file");
-    s = named_scenario(b, source, base_dir, depth);
+// Drops the origins of `path` and of every key below it (a replaced value).
+void erase_below(Origins& o, const std::string& path) {
+  for (auto it = o.lower_bound(path); it != o.end() && it->first.compare(0, path.size(), path) == 0;) {
+    const char next = it->first.size() > path.size() ? it->first[path.size()] : '\0';
+    if (next == '\0' || next == '.') it = o.erase(it);
+    else ++it;
   }
-  scenario_fields(p, s);
-  p.check_unknown();
-  return s;
 }
 
-std::string mark_prefix(const std::string& source, const std::map<std::string, YAML::Mark>& marks,
-                        const std::string& key) {
-  auto it = marks.find(key);
-  if (it == marks.end()) return source + ": " + key;
-  return source + ":" + std::to_string(it->second.line + 1) + ":" + std::to_string(it->second.column + 1) + ": " + key;
+bool has_map(const YAML::Node& n, const std::string& key) {
+  const YAML::Node& c = n;
+  return c[key] && c[key].IsMap();
 }
 
-void validate_impl(const ExperimentConfig& c, const std::string& source,
-                   const std::map<std::string, YAML::Mark>& marks) {
+void merge_map(Tree& t, YAML::Node dst, const YAML::Node& src, const std::string& prefix, const Where& w, int seq,
+               bool skip_base);
+
+// Expands a scenario reference (env1, env2 or a scenario file, itself possibly with a `base:`)
+// into dst, a fresh mapping at "scenario".
+void expand_scenario(Tree& t, YAML::Node dst, const YAML::Node& ref, const Where& w, int depth) {
+  if (!ref.IsScalar()) throw ConfigError(at(w, ref.Mark()) + ": scenario: expected env1, env2, a scenario file, or a mapping");
+  if (depth > 8) throw ConfigError(at(w, ref.Mark()) + ": scenario: scenario files include each other too deeply");
+  const std::string name = ref.Scalar();
+  std::string text, label;
+  std::filesystem::path dir = w.dir;
+  const bool builtin = name == "env1" || name == "env2";
+  if (builtin) {
+    text = name == "env1" ? detail::kScenarioEnv1Yaml : detail::kScenarioEnv2Yaml;
+    label = "configs/scenarios/" + name + ".yaml (built in)";
+  } else {
+    std::filesystem::path p(name);
+    if (p.is_relative()) p = w.dir / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::exists(p, ec))
+      throw ConfigError(at(w, ref.Mark()) + ": scenario: '" + name +
+                        "' is not env1, env2 or an existing scenario file (looked for " + p.string() + ")" + moved_hint(p));
+    text = read_file(p.string(), "scenario file");
+    label = p.string();
+    dir = p.parent_path();
+  }
+  if (blank(text)) throw ConfigError(label + ": scenario file is empty");
+  const YAML::Node root = load_yaml(text, label);
+  const Where sw{join_chain(w.chain, label), label, dir, true};
+  if (!root.IsMap()) throw ConfigError(at(sw, root.Mark()) + ": expected a mapping of scenario keys");
+  if (root["base"]) expand_scenario(t, dst, root["base"], sw, depth + 1);
+  merge_map(t, dst, root, "scenario", sw, ++t.seq, true);
+  if (!root["name"]) {  // a scenario file is named after itself
+    dst["name"] = std::filesystem::path(label).stem().string();
+    t.origins["scenario.name"] = Origin{sw.chain, sw.file, YAML::Mark::null_mark(), t.seq};
+  }
+}
+
+// Merges src into dst: nested mappings key by key, any other value replaces. `scenario:` is
+// special at the top level: a reference (a name, a file, or a mapping with `base:`) replaces
+// the whole scenario, a mapping without `base:` changes the inherited one key by key.
+void merge_map(Tree& t, YAML::Node dst, const YAML::Node& src, const std::string& prefix, const Where& w, int seq,
+               bool skip_base) {
+  for (auto it = src.begin(); it != src.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (skip_base && k == "base") continue;
+    const YAML::Node& v = it->second;
+    const std::string path = prefix.empty() ? k : prefix + "." + k;
+    const Origin org{w.chain, w.file, w.has_lines ? it->first.Mark() : YAML::Mark::null_mark(), seq};
+    if (path == "scenario" && (v.IsScalar() || (v.IsMap() && v["base"]))) {
+      erase_below(t.origins, path);
+      dst[k] = YAML::Node(YAML::NodeType::Map);
+      t.origins[path] = org;
+      expand_scenario(t, dst[k], v.IsScalar() ? v : v["base"], w, 0);
+      if (v.IsMap()) merge_map(t, dst[k], v, path, w, ++t.seq, true);
+      continue;
+    }
+    if (v.IsMap()) {
+      if (!has_map(dst, k)) {
+        erase_below(t.origins, path);
+        dst[k] = YAML::Node(YAML::NodeType::Map);
+      }
+      t.origins[path] = org;
+      merge_map(t, dst[k], v, path, w, seq, false);
+    } else {
+      erase_below(t.origins, path);
+      dst[k] = v;
+      t.origins[path] = org;
+    }
+  }
+}
+
+// Reads a file's `base:` files (depth first, in order), then the file's own keys over them.
+void compose_text(Tree& t, const std::string& text, const Where& w, std::vector<std::filesystem::path>& stack) {
+  if (blank(text))
+    throw ConfigError(w.chain + ": config file is empty (the smallest config is `scenario: env1` and `method: lee`)");
+  const YAML::Node root = load_yaml(text, w.file);
+  if (!root.IsMap())
+    throw ConfigError(w.chain + ":" + std::to_string(root.Mark().line + 1) + ": expected a mapping of keys at the top level");
+  if (const YAML::Node b = root["base"]) {
+    std::vector<YAML::Node> items;
+    if (b.IsScalar()) items.push_back(b);
+    else if (b.IsSequence()) for (const auto& x : b) items.push_back(x);
+    else throw ConfigError(at(w, b.Mark()) + ": base: expected a file or a list of files");
+    for (const YAML::Node& item : items) {
+      if (!item.IsScalar()) throw ConfigError(at(w, item.Mark()) + ": base: expected a file name, got a list or mapping");
+      std::filesystem::path p(item.Scalar());
+      if (p.is_relative()) p = w.dir / p;
+      p = p.lexically_normal();
+      std::error_code ec;
+      if (!std::filesystem::exists(p, ec) || std::filesystem::is_directory(p, ec))
+        throw ConfigError(at(w, item.Mark()) + ": base: '" + item.Scalar() + "' not found (looked for " + p.string() + ")" +
+                          moved_hint(p));
+      const auto canon = std::filesystem::weakly_canonical(p, ec);
+      if (std::find(stack.begin(), stack.end(), canon) != stack.end())
+        throw ConfigError(at(w, item.Mark()) + ": base: cycle: " + p.string() + " is already being read (" +
+                          join_chain(w.chain, p.string()) + ")");
+      stack.push_back(canon);
+      compose_text(t, read_file(p.string(), "config file"), Where{join_chain(w.chain, p.string()), p.string(), p.parent_path(), true},
+                   stack);
+      stack.pop_back();
+    }
+  }
+  merge_map(t, t.root, root, "", w, ++t.seq, true);
+}
+
+// Every tree starts with the default scenario, env 1, which a config replaces or changes.
+Tree start_tree() {
+  Tree t;
+  t.root["scenario"] = YAML::Node(YAML::NodeType::Map);
+  const Where w{"", "", ".", true};
+  expand_scenario(t, t.root["scenario"], YAML::Node("env1"), w, 0);
+  for (auto& [k, o] : t.origins) o.file += ", the default scenario", o.chain += ", the default scenario";
+  return t;
+}
+
+void apply_override(Tree& t, const ConfigOverride& o) {
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(o.option + ": " + o.key + ": cannot read the value as YAML: " + e.msg);
+  }
+  // KEY.PATH=VALUE as the nested mapping {KEY: {PATH: VALUE}}.
+  std::vector<std::string> parts;
+  std::stringstream ss(o.key);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  YAML::Node nested = value;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node m(YAML::NodeType::Map);
+    m[*it] = nested;
+    nested = m;
+  }
+  merge_map(t, t.root, nested, "", Where{o.option, o.option, ".", false}, ++t.seq, false);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Resolution and validation.
+
+void validate_impl(const ExperimentConfig& c, const ParseContext& ctx) {
   auto fail = [&](const std::string& key, const std::string& msg) {
-    throw ConfigError(mark_prefix(source, marks, key) + ": " + msg);
+    throw ConfigError(locate(ctx.origins, ctx.source, key, YAML::Mark::null_mark()) + ": " + msg);
   };
   const Scenario& s = c.scenario;
   // Rates (SPEC §3-§4): physics divides control, control divides the env step.
@@ -701,9 +980,119 @@ void validate_impl(const ExperimentConfig& c, const std::string& source,
   };
   check_point("scenario.start", s.start);
   check_point("scenario.target", s.target);
+  for (const ScenarioTest& t : s.tests) {
+    check_point("scenario.tests." + t.name + ".start", t.start);
+    check_point("scenario.tests." + t.name + ".target", t.target);
+  }
+}
+
+std::string test_names_impl(const Scenario& s) {
+  if (s.tests.empty()) return "scenario " + s.name + " has no named tests";
+  std::string names;
+  for (const ScenarioTest& t : s.tests) names += (names.empty() ? "" : ", ") + t.name;
+  return "scenario " + s.name + " has " + names;
+}
+
+// A named test sets start and target unless a later layer set them itself; the resolved `test`
+// names the test whose poses start and target are (or is empty).
+void resolve_test(Scenario& s, const ParseContext& ctx) {
+  const Origins& o = *ctx.origins;
+  auto seq_of = [&](const std::string& k) {
+    const auto it = o.find(k);
+    return it == o.end() ? -1 : it->second.seq;
+  };
+  auto fail = [&](const std::string& key, const std::string& msg) {
+    throw ConfigError(locate(ctx.origins, ctx.source, key, YAML::Mark::null_mark()) + ": " + msg);
+  };
+  const int st = seq_of("scenario.test"), ss = seq_of("scenario.start"), sg = seq_of("scenario.target");
+  bool start_set = ss >= 0, target_set = sg >= 0;
+  if (!s.test.empty()) {
+    const auto it = std::find_if(s.tests.begin(), s.tests.end(), [&](const ScenarioTest& t) { return t.name == s.test; });
+    if (it == s.tests.end()) fail("scenario.test", "unknown test '" + s.test + "'; " + test_names_impl(s));
+    if (ss < st) s.start = it->start, start_set = true;
+    if (sg < st) s.target = it->target, target_set = true;
+  }
+  if (!start_set || !target_set)
+    fail(start_set ? "scenario.target" : "scenario.start",
+         "not set; give scenario.start and scenario.target, or scenario.test naming one of scenario.tests");
+  std::string matched;
+  for (const ScenarioTest& t : s.tests)
+    if (t.start == s.start && t.target == s.target && (matched.empty() || t.name == s.test)) matched = t.name;
+  s.test = matched;
+}
+
+void resolve_agent(ExperimentConfig& c) {
+  if (!c.agent.tau) c.agent.tau = default_tau(c.method);
+  if (!c.agent.critic_loss) c.agent.critic_loss = default_critic_loss(c.method);
+}
+
+ExperimentConfig resolve_tree(const Tree& t, const std::string& source, bool legacy) {
+  const ParseContext ctx{source, &t.origins, legacy};
+  ExperimentConfig c;
+  c.scenario = Scenario{};
+  Parser p(t.root, "", ctx);
+  p.section("scenario", c.scenario);
+  top_fields(p, c);
+  p.check_unknown();
+  resolve_agent(c);
+  resolve_test(c.scenario, ctx);
+  validate_impl(c, ctx);
+  return c;
+}
+
+std::string leaf_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar().empty() ? "''" : n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+// Who set each key of the resolved config: a file, an option, or the default.
+void collect_sources(const YAML::Node& n, const std::string& prefix, const ExperimentConfig& c, const Origins& o,
+                     std::vector<std::pair<std::string, std::string>>& out) {
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string path = prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
+    if (it->second.IsMap()) {
+      collect_sources(it->second, path, c, o, out);
+      continue;
+    }
+    std::string who;
+    const auto f = o.find(path);
+    const auto test = o.find("scenario.test");
+    if (f != o.end()) who = f->second.file;
+    else if (path == "agent.tau" || path == "agent.critic_loss") who = std::string("default for method ") + method_name(c.method);
+    else if ((path == "scenario.start" || path == "scenario.target") && test != o.end())
+      who = "scenario.test (" + test->second.file + ")";
+    else if (path == "scenario.test" && !c.scenario.test.empty()) who = "the test whose start and target these are";
+    else who = "default";
+    out.emplace_back(path + ": " + leaf_text(it->second), who);
+  }
+}
+
+Scenario builtin_scenario(const std::string& name) {
+  Tree t;
+  t.root["scenario"] = YAML::Node(YAML::NodeType::Map);
+  expand_scenario(t, t.root["scenario"], YAML::Node(name), Where{"", "", ".", true}, 0);
+  const ParseContext ctx{"<" + name + ">", &t.origins, false};
+  Scenario s;
+  Parser p(t.root, "", ctx);
+  p.section("scenario", s);
+  resolve_test(s, ctx);
+  return s;
 }
 
 }  // namespace
+
+std::string test_names(const Scenario& s) { return test_names_impl(s); }
+
+Scenario scenario_env1() {
+  static const Scenario s = builtin_scenario("env1");
+  return s;
+}
+Scenario scenario_env2() {
+  static const Scenario s = builtin_scenario("env2");
+  return s;
+}
 
 const char* method_name(Method m) {
   for (const auto& [name, val] : kMethods.names)
@@ -716,30 +1105,71 @@ const char* medium_profile_name(MediumProfile p) {
   return "?";
 }
 
+ConfigOverride parse_set_option(const std::string& arg) {
+  const std::string option = "--set " + arg;
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos)
+    throw ConfigError(option + ": expected KEY.PATH=VALUE (for example --set agent.tau=0.005)");
+  const std::string key = arg.substr(0, eq);
+  std::stringstream ss(key);
+  int parts = 0;
+  for (std::string p; std::getline(ss, p, '.'); ++parts)
+    if (p.empty() || p.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      throw ConfigError(option + ": '" + key + "' is not a key path (names of lowercase letters, digits and _, joined by '.')");
+  if (parts == 0 || key.back() == '.')
+    throw ConfigError(option + ": '" + key + "' is not a key path (names of lowercase letters, digits and _, joined by '.')");
+  return ConfigOverride{option, key, arg.substr(eq + 1)};
+}
+
+ResolvedConfig resolve_config(const std::string& config, const std::vector<ConfigOverride>& overrides) {
+  Tree t = start_tree();
+  ResolvedConfig r;
+  if (config == "default" || config == "quick") {
+    r.source = "<" + config + ">";
+    std::vector<std::filesystem::path> stack;
+    compose_text(t, config == "default" ? kDefaultConfigYaml : kQuickConfigYaml, Where{r.source, r.source, ".", true}, stack);
+  } else {
+    const std::filesystem::path p(config);
+    std::error_code ec;
+    if (!std::filesystem::exists(p, ec)) throw ConfigError(config + ": config file not found" + moved_hint(p));
+    r.source = config;
+    const std::string text = read_file(config, "config file");
+    std::vector<std::filesystem::path> stack{std::filesystem::weakly_canonical(p, ec)};
+    const std::string dir = p.parent_path().string();
+    compose_text(t, text, Where{config, config, dir.empty() ? "." : dir, true}, stack);
+  }
+  for (const ConfigOverride& o : overrides) apply_override(t, o);
+  r.cfg = resolve_tree(t, r.source, false);
+  const YAML::Node dumped = YAML::Load(dump_config(r.cfg));
+  collect_sources(dumped, "", r.cfg, t.origins, r.sources);
+  return r;
+}
+
 ExperimentConfig parse_config(const std::string& text, const std::string& source, const std::string& base_dir) {
-  if (blank(text)) throw ConfigError(source + ": config file is empty (the smallest config is `scenario: env1` and `method: lee`)");
-  const YAML::Node root = load_yaml(text, source);
-  if (!root.IsMap()) throw ConfigError(source + ":" + std::to_string(root.Mark().line + 1) + ": expected a mapping of keys at the top level");
-  std::map<std::string, YAML::Mark> marks;
-  ExperimentConfig c;
-  Parser p(root, "", source, &marks);
-  c.scenario = resolve_scenario(p.take("scenario"), source, base_dir, &marks, 0);
-  top_fields(p, c);
-  p.check_unknown();
-  validate_impl(c, source, marks);
-  return c;
+  Tree t = start_tree();
+  std::vector<std::filesystem::path> stack;
+  compose_text(t, text, Where{source, source, base_dir, true}, stack);
+  return resolve_tree(t, source, false);
 }
 
-ExperimentConfig load_config(const std::string& path) {
-  const std::string text = read_file(path, "config file");
-  const std::string dir = std::filesystem::path(path).parent_path().string();
-  return parse_config(text, path, dir.empty() ? "." : dir);
+ExperimentConfig parse_stored_config(const std::string& text, const std::string& source) {
+  Tree t = start_tree();
+  std::vector<std::filesystem::path> stack;
+  compose_text(t, text, Where{source, source, ".", true}, stack);
+  return resolve_tree(t, source, true);
 }
 
-void validate_config(const ExperimentConfig& cfg, const std::string& source) { validate_impl(cfg, source, {}); }
+ExperimentConfig load_config(const std::string& path) { return resolve_config(path).cfg; }
+
+void validate_config(const ExperimentConfig& cfg, const std::string& source) {
+  ExperimentConfig c = cfg;
+  resolve_agent(c);
+  validate_impl(c, ParseContext{source, nullptr, false});
+}
 
 std::string dump_config(const ExperimentConfig& cfg_in) {
   ExperimentConfig c = cfg_in;
+  resolve_agent(c);  // a config built in code may leave the method's defaults unset
   YAML::Emitter e;
   e << YAML::BeginMap;
   Dumper d(e);
@@ -747,6 +1177,18 @@ std::string dump_config(const ExperimentConfig& cfg_in) {
   top_fields(d, c);
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
+}
+
+std::string dump_sources(const ResolvedConfig& r) {
+  std::size_t w = 0;
+  for (const auto& [kv, who] : r.sources) w = std::max(w, kv.size());
+  w = std::min<std::size_t>(w, 60);
+  std::string out;
+  for (const auto& [kv, who] : r.sources) {
+    out += kv;
+    out += std::string(kv.size() < w ? w - kv.size() : 0, ' ') + "  # " + who + "\n";
+  }
+  return out;
 }
 
 }  // namespace huauv

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,16 @@ struct Riser {
   double z_max = 5.4;
 };
 
-// SPEC §1: tank, floor, ceiling, obstacles, and the test start/target pair.
+// A named test of a scenario (docs/model.md §5): fly from start to target, e.g. Table II's
+// air_water and water_air.
+struct ScenarioTest {
+  std::string name;
+  Vec3d start = {0.0, 0.0, 0.0};
+  Vec3d target = {0.0, 0.0, 0.0};
+};
+
+// SPEC §1: tank, floor, ceiling, obstacles, and the start/target pair. The built-in scenarios
+// are configs/scenarios/env1.yaml and env2.yaml, compiled in (scenario_env1(), scenario_env2()).
 struct Scenario {
   std::string name = "env1";
   double tank_half_width = 4.9;      // interior x, y in [-4.9, 4.9]
@@ -32,10 +42,15 @@ struct Scenario {
   double wall_z_max = 5.4;
   double floor_z = -1.4;             // top face of the floor
   double ceiling_z = 4.8;            // leaving z > ceiling ends the episode (no geometry)
-  std::vector<Riser> risers;         // env 2: four, see scenario_env2()
-  Vec3d start = {0.0, 0.0, 2.5};     // test start (SPEC §5, Table II protocol)
+  std::vector<Riser> risers;         // env 2: four, see configs/scenarios/env2.yaml
+  // The experiment's start pose (training episodes start here) and test target. A config sets
+  // them directly or through `test`, which copies the poses of one of `tests`.
+  Vec3d start = {0.0, 0.0, 0.0};
   double start_yaw = 0.0;
-  Vec3d target = {2.0, 3.0, -1.0};   // test target
+  Vec3d target = {0.0, 0.0, 0.0};
+  std::vector<ScenarioTest> tests;   // in file order
+  // The test whose poses start and target are, or empty when they are no named test's.
+  std::string test;
 };
 
 struct Rotor {
@@ -137,7 +152,8 @@ struct LeeParams {
   // Lee baseline only. 0: the SPEC §4 step reference (position reference at the target from
   // the first step). > 0: the reference moves from the start to the target along the straight
   // segment at this speed (m/s), with the matching velocity reference, as a RotorS trajectory.
-  double reference_speed = 0.0;
+  // Default 0.25 m/s, the agents' speed limit: the protocol of Table II's Lee rows (docs/configs.md).
+  double reference_speed = 0.25;
   // inertia for the controller model = VehicleParams::inertia (SPEC §4 "J as above")
 };
 
@@ -172,6 +188,8 @@ struct TaskParams {
 };
 
 enum class Method { lee, ddpg, sac, td3 };
+enum class CriticLoss { huber, mse };
+enum class AgentNoise { ou, gaussian };
 
 // SPEC §6 (issue 3): networks and optimisation. Paper preset is the default.
 struct AgentParams {
@@ -181,16 +199,20 @@ struct AgentParams {
   double critic_lr = 1e-3;
   double alpha_lr = 1e-3;       // SAC temperature; 0 keeps alpha fixed at init_alpha
   double gamma = 0.99;
-  double tau = -1.0;            // <0: per-method default (DDPG 0.001, SAC/TD3 0.01)
+  // Left out of a config: the method's default_tau(), filled in when the config is resolved, so
+  // a loaded config always holds the value that runs (lib/rl applies the same default to
+  // params built in code).
+  std::optional<double> tau;
   int batch_size = 256;
   int buffer_size = 50000;
   int warmup = 1024;            // updates start once the buffer holds more than this
   double updates_per_step = 1.0;
   int arrival_repeats = 3;      // arrival transitions pushed this many times
   double grad_clip = 0.0;       // 0 = off (global L2 norm)
-  std::string critic_loss = "auto";  // auto (DDPG huber, others mse) | huber | mse
+  // Left out of a config: default_critic_loss(), as tau.
+  std::optional<CriticLoss> critic_loss;
   // DDPG exploration (TD3 always uses Gaussian noise of noise_sigma, Fujimoto 2018)
-  std::string noise = "ou";     // ou | gaussian
+  AgentNoise noise = AgentNoise::ou;
   double noise_theta = 0.15;
   double noise_sigma = 0.3;
   double noise_sigma_min = 0.05;
@@ -233,10 +255,14 @@ struct EvalParams {
   double restart_alpha = 1.0;
 };
 
+// Built-in scenarios (SPEC §1), parsed from the compiled-in configs/scenarios/env{1,2}.yaml.
+Scenario scenario_env1();
+Scenario scenario_env2();
+
 struct ExperimentConfig {
   Method method = Method::lee;
   std::uint64_t seed = 0;
-  Scenario scenario;
+  Scenario scenario = scenario_env1();
   SimParams sim;
   VehicleParams vehicle;
   MediumParams medium;
@@ -250,14 +276,9 @@ struct ExperimentConfig {
   EvalParams eval;
 };
 
-// Built-in scenarios (SPEC §1).
-inline Scenario scenario_env1() { return Scenario{}; }
-inline Scenario scenario_env2() {
-  Scenario s;
-  s.name = "env2";
-  s.risers = {{2.0, 2.0}, {-2.0, -2.0}, {2.0, -2.0}, {-2.0, 2.0}};
-  s.target = {3.6, -2.4, -1.0};
-  return s;
-}
+// The per-method defaults of the agent keys a config leaves out (SPEC §6): DDPG tau 0.001 and
+// a Huber critic loss (the authors' code), SAC and TD3 tau 0.01 and MSE.
+inline double default_tau(Method m) { return m == Method::ddpg ? 0.001 : 0.01; }
+inline CriticLoss default_critic_loss(Method m) { return m == Method::ddpg ? CriticLoss::huber : CriticLoss::mse; }
 
 }  // namespace huauv

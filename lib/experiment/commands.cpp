@@ -29,18 +29,10 @@ std::string hms(double s) {
 }  // namespace
 
 int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::atomic<bool>& stop, std::ostream& out) {
-  const ExperimentConfig& cfg = c.cfg;
-  // Validate the overridden poses exactly as config poses are validated.
-  ExperimentConfig checked = cfg;
-  for (int i = 0; i < 3; ++i) {
-    if (cmd.start) checked.scenario.start[i] = (*cmd.start)[i];
-    if (cmd.target) checked.scenario.target[i] = (*cmd.target)[i];
-  }
-  try {
-    validate_config(checked, c.source);
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string(e.what()) + " (from --start/--target)");
-  }
+  // The config is resolved and validated, start and target included (LoadedConfig); the trial
+  // seed is recorded as the config's seed.
+  ExperimentConfig cfg = c.cfg;
+  cfg.seed = cmd.seed;
 
   Policy policy;
   std::unique_ptr<rl::Agent> agent;
@@ -74,14 +66,12 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
   opt.trials = cmd.trials;
   opt.seed = cmd.seed;
   opt.out = cmd.out;
-  opt.start = cmd.start;
-  opt.target = cmd.target;
   opt.checkpoint = cmd.checkpoint;
   opt.record_trajectories = cmd.record_trajectories;
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t steps = 0;
   const EvalSummary s =
-      run_eval(checked, dump_config(checked), opt, policy, stop, [&](int, const TrialResult& r) { steps += r.steps; });
+      run_eval(cfg, dump_config(cfg), opt, policy, stop, [&](int, const TrialResult& r) { steps += r.steps; });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out << s.line() << "\n";
   if (continued)

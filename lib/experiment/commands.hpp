@@ -22,11 +22,12 @@ struct LoadedConfig {
   std::string source;  // file path or "<default>"
 };
 
+// The start and target are the config's (scenario.start, scenario.target): the command line
+// sets them as config keys, so that they are checked as in a file.
 struct EvalCommand {
   int trials = 100;
   std::uint64_t seed = 0;
   std::string out = "eval.h5";
-  std::optional<Vector3> start, target;
   std::string checkpoint;
   bool record_trajectories = true;
 };

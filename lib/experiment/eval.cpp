@@ -195,6 +195,9 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     file->set_attr("/", "scenario", cfg.scenario.name);
     file->set_attr("/", "start", std::vector<double>{start.x(), start.y(), start.z()});
     file->set_attr("/", "target", std::vector<double>{target.x(), target.y(), target.z()});
+    const Vec3d s3{start.x(), start.y(), start.z()}, t3{target.x(), target.y(), target.z()};
+    if (!cfg.scenario.test.empty() && s3 == cfg.scenario.start && t3 == cfg.scenario.target)
+      file->set_attr("/", "test", cfg.scenario.test);  // the named test flown (scenario.tests)
     file->set_attr("/", "trials_requested", opt.trials);
     file->set_attr("/", "checkpoint", opt.checkpoint);
     file->set_attr("/", "policy", lee ? std::string("lee") : opt.policy_kind);

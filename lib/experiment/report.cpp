@@ -118,8 +118,13 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
     const std::string scen = r.get_attr_string("/", "scenario");
     const int env = scen == "env2" ? 2 : (scen == "env1" ? 1 : 0);
     if (env == 0) continue;
+    // The named test the file flew (eval files since the `test` attribute); older files: the
+    // side of the surface the start is on.
+    const std::string test = r.has_attr("/", "test") ? r.get_attr_string("/", "test") : "";
     const auto start = r.get_attr_doubles("/", "start");
-    const std::string direction = start.size() == 3 && start[2] > 0 ? "Air-Water" : "Water-Air";
+    const std::string direction = test == "air_water"   ? "Air-Water"
+                                  : test == "water_air" ? "Water-Air"
+                                  : start.size() == 3 && start[2] > 0 ? "Air-Water" : "Water-Air";
     const std::string method = method_label(r.get_attr_string("/", "method"));
     Replicate rep;
     rep.file = fs::path(f).filename().string();
@@ -274,7 +279,7 @@ int run_report_command(const std::string& run_dir, std::ostream& out) {
   for (const auto& [file, cfg] : configs) {
     std::string method = "?", scenario = "?";
     try {
-      const ExperimentConfig c = parse_config(cfg, file);
+      const ExperimentConfig c = parse_stored_config(cfg, file);
       method = method_name(c.method);
       scenario = c.scenario.name;
       prov << "- `" << file << "`: method " << method << ", scenario " << scenario << ", start ["

@@ -62,6 +62,11 @@ std::string config_identity(const ExperimentConfig& cfg) {
   ExperimentConfig c = cfg;
   c.train.episodes = 0;
   c.train.keep_checkpoints_every = 0;  // output only
+  // Labels and Lee-baseline keys that do not change a training: the scenario's test names
+  // (start and target stay in), and lee.reference_speed, whose default changed from 0 to 0.25.
+  c.scenario.tests.clear();
+  c.scenario.test.clear();
+  c.lee.reference_speed = 0.0;
   return dump_config(c);
 }
 
@@ -78,7 +83,7 @@ bool resume_config_matches(const std::string& stored, const ExperimentConfig& cf
   if (at == std::string::npos) return false;
   text.replace(at, zero.size(), "\ntrain:\n  episodes: 1\n");
   try {
-    return config_identity(parse_config(text, "checkpoint config")) == current;
+    return config_identity(parse_stored_config(text, "checkpoint config")) == current;
   } catch (const std::exception&) {
     return false;  // a key this binary does not know (a newer binary wrote it), or a bad value
   }

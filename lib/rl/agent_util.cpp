@@ -22,16 +22,10 @@ const char* method_name(Method m) {
 }
 
 LossKind resolve_critic_loss(const AgentParams& p, Method m) {
-  if (p.critic_loss == "huber") return LossKind::huber;
-  if (p.critic_loss == "mse") return LossKind::mse;
-  if (p.critic_loss == "auto") return m == Method::ddpg ? LossKind::huber : LossKind::mse;
-  throw std::invalid_argument("agent.critic_loss must be auto, huber or mse, not '" + p.critic_loss + "'");
+  return p.critic_loss.value_or(default_critic_loss(m)) == CriticLoss::huber ? LossKind::huber : LossKind::mse;
 }
 
-double resolve_tau(const AgentParams& p, Method m) {
-  if (p.tau >= 0.0) return p.tau;
-  return m == Method::ddpg ? 0.001 : 0.01;
-}
+double resolve_tau(const AgentParams& p, Method m) { return p.tau.value_or(default_tau(m)); }
 
 void validate_params(const AgentParams& p, int obs_dim, int act_dim) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("agent: " + what); };
@@ -46,9 +40,8 @@ void validate_params(const AgentParams& p, int obs_dim, int act_dim) {
   if (!(p.actor_lr > 0) || !(p.critic_lr > 0)) bad("learning rates must be positive");
   if (!(p.alpha_lr >= 0)) bad("alpha_lr must be >= 0 (0: fixed temperature)");
   if (!(p.gamma >= 0 && p.gamma <= 1)) bad("gamma must be in [0, 1]");
-  if (p.tau > 1.0) bad("tau must be <= 1");
+  if (p.tau && !(*p.tau >= 0.0 && *p.tau <= 1.0)) bad("tau must be in [0, 1]");
   if (p.grad_clip < 0) bad("grad_clip must be >= 0");
-  if (p.noise != "ou" && p.noise != "gaussian") bad("noise must be ou or gaussian, not '" + p.noise + "'");
   if (p.noise_sigma < 0 || p.noise_sigma_min < 0) bad("noise sigmas must be >= 0");
   if (!(p.init_alpha > 0)) bad("init_alpha must be positive");
   if (p.policy_delay <= 0) bad("policy_delay must be positive");

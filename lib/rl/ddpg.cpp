@@ -118,7 +118,7 @@ Ddpg::Ddpg(const AgentParams& p, int obs_dim, int act_dim, std::uint64_t seed)
       loss_(resolve_critic_loss(p, Method::ddpg)),
       tau_(resolve_tau(p, Method::ddpg)),
       buffer_(p.buffer_size, obs_dim, act_dim),
-      noise_(p.noise == "gaussian" ? NoiseKind::gaussian : NoiseKind::ou, act_dim, p.noise_theta,
+      noise_(p.noise == AgentNoise::gaussian ? NoiseKind::gaussian : NoiseKind::ou, act_dim, p.noise_theta,
              p.noise_sigma, p.noise_sigma_min, p.noise_decay),
       sample_rng_(Rng::derive(seed, 1)),
       noise_rng_(Rng::derive(seed, 2)),

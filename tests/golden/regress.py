@@ -56,11 +56,11 @@ def jobs(bin_, w):
                     p = os.path.join(dp, fn)
                     files["quick/" + os.path.relpath(p, q)] = p
     c = lambda *p: os.path.join(ROOT, "configs", *p)
-    run(bin_, "eval", c("lee_env2_air_water.yaml"), "--trials", 3, "--seed", 7, "--out", os.path.join(w, "lee.h5"))
+    run(bin_, "eval", c("experiments", "table2", "lee_env2_air_water.yaml"), "--trials", 3, "--seed", 7, "--out", os.path.join(w, "lee.h5"))
     files["lee.h5"] = os.path.join(w, "lee.h5")
     for name, cfg, eps, start, target in (
-            ("ddpg", c("ddpg_small_env1.yaml"), 14, "2,3,-1", "0,0,2.5"),
-            ("sac", c("sac_r025_huber_env2.yaml"), 14, "0,0,2.5", "3.6,-2.4,-1")):
+            ("ddpg", c("experiments", "table2", "ddpg_env1.yaml"), 14, "2,3,-1", "0,0,2.5"),
+            ("sac", c("experiments", "table2", "sac_env2.yaml"), 14, "0,0,2.5", "3.6,-2.4,-1")):
         d = os.path.join(w, name)
         run(bin_, "train", cfg, "--episodes", eps, "--seed", 3, "--out", d)
         run(bin_, "eval", cfg, "--checkpoint", os.path.join(d, "checkpoint.bin"), "--start", start,

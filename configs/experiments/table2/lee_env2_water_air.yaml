@@ -1,0 +1,4 @@
+# Table II, env 2, Water-Air, LEE baseline (docs/model.md §4-§5), with the default 0.25 m/s
+# trajectory reference (lee.reference_speed, docs/configs.md "Defaults").
+scenario: {base: env2, test: water_air}
+method: lee

@@ -1,0 +1,71 @@
+#!/usr/bin/python3
+"""The configs/ reorganisation changed no experiment: for every config file of the old flat
+layout (and the embedded `default` and `quick`), `huauv config show` of its replacement equals
+the old resolved config, up to what the reorganisation meant to change:
+
+  - agent.tau -1 and agent.critic_loss auto (the old per-method sentinels) read as the values
+    that ran: tau 0.001 for DDPG and 0.01 otherwise, Huber for DDPG and MSE otherwise;
+  - scenario.tests and scenario.test are new keys (the named tests);
+  - lee.reference_speed changed its default from 0 to 0.25; only Lee runs read it, so it is
+    compared for method lee only.
+
+tests/config_layout.json holds, per old file, its replacement and a SHA-256 of the old resolved
+config so normalised (recorded with the binary of the commit before the reorganisation).
+
+  config_layout_check.py BIN              compare (CTest)
+  config_layout_check.py BIN --record DIR record from DIR/<old name>.yaml, the old `config show` outputs
+"""
+import hashlib, json, os, subprocess, sys
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REF = os.path.join(ROOT, "tests", "config_layout.json")
+
+
+def normal(text):
+    d = yaml.safe_load(text)
+    d["scenario"].pop("tests", None)
+    d["scenario"].pop("test", None)
+    ddpg = d["method"] == "ddpg"
+    if d["agent"]["tau"] == -1:
+        d["agent"]["tau"] = 0.001 if ddpg else 0.01
+    if d["agent"]["critic_loss"] == "auto":
+        d["agent"]["critic_loss"] = "huber" if ddpg else "mse"
+    if d["method"] != "lee":
+        d["lee"].pop("reference_speed")
+    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
+
+
+def show(bin_, cfg):
+    path = cfg if cfg in ("default", "quick") else os.path.join(ROOT, cfg)
+    r = subprocess.run([bin_, "config", "show", path], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"config_layout_check: config show {cfg} exited {r.returncode}: {r.stderr}")
+    return r.stdout
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    bin_ = sys.argv[1]
+    with open(REF) as f:
+        ref = json.load(f)
+    if "--record" in sys.argv:
+        old_dir = sys.argv[sys.argv.index("--record") + 1]
+        for old, e in ref.items():
+            name = os.path.basename(old.split()[-1])
+            with open(os.path.join(old_dir, name if name.endswith(".yaml") else name + ".yaml")) as f:
+                e["sha256"] = normal(f.read())
+        with open(REF, "w") as f:
+            json.dump(ref, f, indent=1)
+            f.write("\n")
+        print(f"config_layout_check: recorded {len(ref)} configs")
+        return
+    bad = [f"{old} -> {e['new']}" for old, e in ref.items() if normal(show(bin_, e["new"])) != e["sha256"]]
+    if bad:
+        sys.exit("config_layout_check: resolved configs differ from the old layout's:\n  " + "\n  ".join(bad))
+    print(f"config_layout_check: {len(ref)} old configs resolve identically in the new layout")
+
+
+if __name__ == "__main__":
+    main()
