@@ -124,6 +124,7 @@ struct Origin {
   std::string file;   // the last link of the chain: the file or option that set the key
   YAML::Mark mark;    // of the key in that file (null for options and defaults)
   int seq = 0;        // layers applied later have larger numbers
+  bool lines = true;  // false for options and defaults: no file positions to name
 };
 using Origins = std::map<std::string, Origin>;
 
@@ -151,7 +152,7 @@ std::string locate(const Origins* o, const std::string& fallback, const std::str
   } else {
     s << org->chain;
     const YAML::Mark& m = node_mark.line >= 0 ? node_mark : org->mark;
-    if (m.line >= 0) s << ":" << (m.line + 1) << ":" << (m.column + 1);
+    if (org->lines && m.line >= 0) s << ":" << (m.line + 1) << ":" << (m.column + 1);
   }
   s << ": " << key;
   return s.str();
@@ -834,9 +835,9 @@ void merge_map(Tree& t, YAML::Node dst, const YAML::Node& src, const std::string
   for (auto it = src.begin(); it != src.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (skip_base && k == "base") continue;
-    const YAML::Node& v = it->second;
+    const YAML::Node v = it->second;  // a handle: `it->` yields a temporary
     const std::string path = prefix.empty() ? k : prefix + "." + k;
-    const Origin org{w.chain, w.file, w.has_lines ? it->first.Mark() : YAML::Mark::null_mark(), seq};
+    const Origin org{w.chain, w.file, w.has_lines ? it->first.Mark() : YAML::Mark::null_mark(), seq, w.has_lines};
     if (path == "scenario" && (v.IsScalar() || (v.IsMap() && v["base"]))) {
       erase_below(t.origins, path);
       dst[k] = YAML::Node(YAML::NodeType::Map);
@@ -1042,8 +1043,10 @@ ExperimentConfig resolve_tree(const Tree& t, const std::string& source, bool leg
 
 std::string leaf_text(const YAML::Node& n) {
   if (n.IsScalar()) return n.Scalar().empty() ? "''" : n.Scalar();
+  YAML::Node flow = YAML::Clone(n);
+  flow.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Emitter e;
-  e << YAML::Flow << n;
+  e << flow;
   return e.c_str();
 }
 
