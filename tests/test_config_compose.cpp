@@ -70,6 +70,7 @@ TEST(Compose, CyclesMissingBasesAndUnknownKeysNameTheChain) {
   write(d / "exp" / "self.yaml", "base: self.yaml\n");
   EXPECT_NE(error_of((d / "exp" / "self.yaml").string()).find("base: cycle"), std::string::npos);
 
+  write(d / "agents" / "b.yaml", "agent: {tau: 0.003}\n");
   write(d / "exp" / "missing.yaml", "method: lee\nbase: [../agents/b.yaml, nope.yaml]\n");
   e = error_of((d / "exp" / "missing.yaml").string());
   EXPECT_NE(e.find("missing.yaml:2:26: base: 'nope.yaml' not found (looked for " + (d / "exp" / "nope.yaml").string()),

@@ -56,7 +56,7 @@ TEST_F(RunEval, PolicyAttributeIsTheCallersKind) {
   std::vector<std::uint64_t> seen;
   opt.seed = 40;
   opt.trials = 3;
-  opt.policy_kind = "explore";
+  opt.policy_kind = PolicyKind::explore;
   opt.begin_trial = [&](std::uint64_t s) { seen.push_back(s); };
   opt.out = tmp("explore.h5").string();
   run_eval(cfg, "", opt, kConstant, stop);
@@ -79,13 +79,10 @@ TEST_F(RunEval, RefusesAKindThatContradictsThePolicy) {
   opt.out = tmp("refused.h5").string();
   fs::remove(opt.out);
 
-  opt.policy_kind = "explore";  // no begin_trial: the noise would not be seeded per trial
+  opt.policy_kind = PolicyKind::explore;  // no begin_trial: the noise would not be seeded per trial
   EXPECT_THROW(run_eval(cfg, "", opt, kConstant, stop), std::invalid_argument);
-  opt.policy_kind = "continued_training";  // begin_trial but no on_transition: nothing would learn
+  opt.policy_kind = PolicyKind::continued_training;  // begin_trial but no on_transition: nothing would learn
   opt.begin_trial = [](std::uint64_t) {};
-  EXPECT_THROW(run_eval(cfg, "", opt, kConstant, stop), std::invalid_argument);
-  opt.begin_trial = {};
-  opt.policy_kind = "sampled";
   EXPECT_THROW(run_eval(cfg, "", opt, kConstant, stop), std::invalid_argument);
   EXPECT_FALSE(fs::exists(opt.out));
   EXPECT_FALSE(fs::exists(opt.out + ".partial"));

@@ -59,7 +59,7 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
   } else if (agent) {
     opt.learner_state = [a = agent.get()] { return LearnerState{a->alpha(), 0}; };
     if (cfg.eval.explore) {
-      opt.policy_kind = "explore";
+      opt.policy_kind = PolicyKind::explore;
       opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
     }
   }

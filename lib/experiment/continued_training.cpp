@@ -24,7 +24,7 @@ ContinuedTrainingTest::ContinuedTrainingTest(const ExperimentConfig& cfg, const 
 }
 
 void ContinuedTrainingTest::attach(EvalOptions& opt) {
-  opt.policy_kind = "continued_training";
+  opt.policy_kind = PolicyKind::continued_training;
   opt.begin_trial = [this](std::uint64_t noise_seed) {
     ++trial_;
     agent_->reset_exploration(noise_seed, noise_sigma_);

@@ -165,6 +165,15 @@ std::string EvalSummary::line() const {
   return buf;
 }
 
+const char* policy_kind_name(PolicyKind k) {
+  switch (k) {
+    case PolicyKind::deterministic: return "deterministic";
+    case PolicyKind::explore: return "explore";
+    case PolicyKind::continued_training: return "continued_training";
+  }
+  return "?";
+}
+
 EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml, const EvalOptions& opt,
                      const Policy& policy, const std::atomic<bool>& stop,
                      const std::function<void(int, const TrialResult&)>& on_trial) {
@@ -172,13 +181,10 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
   const Vector3 target =
       opt.target.value_or(Vector3(cfg.scenario.target[0], cfg.scenario.target[1], cfg.scenario.target[2]));
   const bool lee = !policy;
-  if (!lee && opt.policy_kind != "deterministic" && opt.policy_kind != "explore" &&
-      opt.policy_kind != "continued_training")
-    throw std::invalid_argument("run_eval: policy_kind must be deterministic, explore or continued_training, not '" +
-                                opt.policy_kind + "'");
-  if (!lee && opt.policy_kind != "deterministic" && !opt.begin_trial)
-    throw std::invalid_argument("run_eval: policy_kind " + opt.policy_kind + " needs begin_trial to seed its noise per trial");
-  if (!lee && (opt.policy_kind == "continued_training") != static_cast<bool>(opt.on_transition))
+  if (!lee && opt.policy_kind != PolicyKind::deterministic && !opt.begin_trial)
+    throw std::invalid_argument(std::string("run_eval: policy_kind ") + policy_kind_name(opt.policy_kind) +
+                                " needs begin_trial to seed its noise per trial");
+  if (!lee && (opt.policy_kind == PolicyKind::continued_training) != static_cast<bool>(opt.on_transition))
     throw std::invalid_argument("run_eval: on_transition is given exactly when policy_kind is continued_training");
 
   std::optional<io::H5Output> file;
@@ -200,7 +206,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
       file->set_attr("/", "test", cfg.scenario.test);  // the named test flown (scenario.tests)
     file->set_attr("/", "trials_requested", opt.trials);
     file->set_attr("/", "checkpoint", opt.checkpoint);
-    file->set_attr("/", "policy", lee ? std::string("lee") : opt.policy_kind);
+    file->set_attr("/", "policy", std::string(lee ? "lee" : policy_kind_name(opt.policy_kind)));
     trials_t = &file->table("/eval", eval_columns());
     if (opt.record_trajectories) traj_t = &file->table("/trajectory", trajectory_columns());
   }

@@ -22,6 +22,11 @@ struct LearnerState {
   std::int64_t updates = 0;  // network updates made during this evaluation so far
 };
 
+// What the caller's policy is, for the file's `policy` attribute: deterministic (SPEC §5),
+// explore (eval.explore) or continued_training (eval.continue_training).
+enum class PolicyKind { deterministic, explore, continued_training };
+const char* policy_kind_name(PolicyKind k);
+
 struct EvalOptions {
   int trials = 100;
   std::uint64_t seed = 0;
@@ -29,10 +34,8 @@ struct EvalOptions {
   std::optional<Vector3> start, target;  // override the scenario's test pair
   bool record_trajectories = true;
   std::string checkpoint;              // provenance only (the caller builds the policy)
-  // What the caller's policy is, for the file's `policy` attribute: "deterministic" (SPEC §5),
-  // "explore" (eval.explore) or "continued_training" (eval.continue_training). run_eval writes
-  // "lee" for an empty policy and refuses a kind that contradicts the policy it is given.
-  std::string policy_kind = "deterministic";
+  // run_eval writes "lee" for an empty policy and refuses a kind that contradicts the policy.
+  PolicyKind policy_kind = PolicyKind::deterministic;
   // Called before trial i with the trial's policy-noise seed (derived from S + i), so that a
   // stochastic policy gives each trial its own reproducible stream, independent of trial order.
   std::function<void(std::uint64_t)> begin_trial;
