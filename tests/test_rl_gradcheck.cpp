@@ -166,7 +166,7 @@ TEST(SacGradient, TwinCriticLoss) {
   Rng init(11);
   SacLearner<double> L(small_params(), kObs, kAct, kN, init);
   const Data d(12);
-  // MSE (SPEC §6) and Huber (agent.critic_loss: huber, configs/sac_r025_huber_env*.yaml).
+  // MSE (SPEC §6) and Huber (agent.critic_loss: huber, configs/agents/sac_results.yaml).
   for (LossKind kind : {LossKind::mse, LossKind::huber}) {
     auto loss = [&] { return L.critic_loss(d.s.data(), d.a.data(), d.y.data(), kN, kind); };
     check_gradient(L.q1, loss, kind == LossKind::huber ? "SAC Q1 (Huber)" : "SAC Q1");
