@@ -94,6 +94,8 @@ TEST(CliConfigShow, SetAndSourcesShowTheResolvedConfigAndWhoSetEachKey) {
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("  tau: 0.02\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("seed: 4\n"), std::string::npos);
+  // One value per --set, so the config may come after it.
+  EXPECT_EQ(run("config show --set seed=4 quick").out, run("config show quick --set seed=4").out);
   r = run("config show " + kSrc + "/configs/experiments/table2/sac_env2.yaml --sources --set seed=4");
   ASSERT_EQ(r.rc, 0) << r.out;
   for (const std::string line : {"seed: 4  ", "# --set seed=4", "agent.critic_loss: huber", "agent.gamma: 0.99"}) {

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
   eval->add_option("--target", eval_target, "target X,Y,Z (scenario.target)");
   eval->add_option("--checkpoint", eval_ckpt, "trained agent checkpoint (ddpg, sac, td3)");
   eval->add_flag("--no-trajectories", eval_no_traj, "skip per-step trajectories");
-  eval->add_option("--set", sets, set_help);
+  eval->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- train
   auto* train = app.add_subcommand("train", "Train a DDPG, SAC or TD3 agent (SPEC §5 protocol)");
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   train->add_option("--keep-checkpoints-every", train_keep_every,
                     "also keep OUT/checkpoints/epNNNNN.bin every N episodes, 0 = none "
                     "(train.keep_checkpoints_every); an output option, so a resume may change it");
-  train->add_option("--set", sets, set_help);
+  train->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- config show
   auto* config = app.add_subcommand("config", "Config utilities");
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   bool show_sources = false;
   show->add_option("CONFIG", show_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
   show->add_flag("--sources", show_sources, "name the file, option or default that set each key");
-  show->add_option("--set", sets, set_help);
+  show->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- bench
   auto* bench = app.add_subcommand("bench", "Measure update, inference and env throughput");
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   bench->add_option("CONFIG", bench_config, "experiment YAML whose networks and batch are used");
   bench->add_flag("--json", bench_json, "print JSON");
   bench->add_option("--seconds", bench_seconds, "time per measurement, in (0, 3600]");
-  bench->add_option("--set", sets, set_help);
+  bench->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- report
   auto* report = app.add_subcommand("report", "Write Table II (md, csv) and provenance from a run directory");
