@@ -153,7 +153,7 @@ TEST(DiskFull, EvalExitsCleanlyAndKeepsTheOldFile) {
   REQUIRE_TMPFS(m);
   const fs::path out = d / "e.h5";
   std::ofstream(out) << "an earlier result";
-  const auto r = run_huauv("eval " + std::string(HUAUV_SOURCE_DIR) + "/configs/lee_env1_air_water.yaml --trials 100 --out " +
+  const auto r = run_huauv("eval " + std::string(HUAUV_SOURCE_DIR) + "/configs/experiments/table2/lee_env1_air_water.yaml --trials 100 --out " +
                            out.string());
   expect_clean_failure(r, out.string());
   EXPECT_EQ(slurp(out), "an earlier result");
@@ -227,7 +227,7 @@ TEST(DiskFull, KeptCheckpointFailsCleanly) {
 // `report` on a full disk: the earlier table2.* stay as they were.
 TEST(DiskFull, ReportKeepsTheEarlierTables) {
   const fs::path src = scratch("report_src");
-  const std::string cfg = std::string(HUAUV_SOURCE_DIR) + "/configs/lee_env1_air_water.yaml";
+  const std::string cfg = std::string(HUAUV_SOURCE_DIR) + "/configs/experiments/table2/lee_env1_air_water.yaml";
   ASSERT_EQ(run_huauv("eval " + cfg + " --trials 2 --no-trajectories --out " + (src / "a.h5").string()).rc, 0);
   ASSERT_EQ(run_huauv("eval " + cfg + " --trials 3 --seed 5 --no-trajectories --out " + (src / "b.h5").string()).rc, 0);
 

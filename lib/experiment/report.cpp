@@ -81,7 +81,7 @@ std::string provenance(const fs::path& dir, const EvalFiles& evals) {
   for (const auto& [file, cfg] : configs) {
     std::string method = "?", scenario = "?";
     try {
-      const ExperimentConfig c = parse_config(cfg, file);
+      const ExperimentConfig c = parse_stored_config(cfg, file);
       method = method_name(c.method);
       scenario = c.scenario.name;
       prov << "- `" << file << "`: method " << method << ", scenario " << scenario << ", start ["

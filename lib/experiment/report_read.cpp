@@ -38,7 +38,12 @@ EvalFiles read_eval_files(const fs::path& eval_dir) {
     const int env = scen == "env2" ? 2 : (scen == "env1" ? 1 : 0);
     if (env == 0) continue;
     const auto start = r.get_attr_doubles("/", "start");
-    const std::string direction = start.size() == 3 && start[2] > 0 ? "Air-Water" : "Water-Air";
+    // The named test the file flew (eval files since the `test` attribute); older files: the
+    // side of the surface the start is on.
+    const std::string test = r.has_attr("/", "test") ? r.get_attr_string("/", "test") : "";
+    const std::string direction = test == "air_water"   ? "Air-Water"
+                                  : test == "water_air" ? "Water-Air"
+                                  : start.size() == 3 && start[2] > 0 ? "Air-Water" : "Water-Air";
     const std::string method = method_label(r.get_attr_string("/", "method"));
     Replicate rep;
     rep.file = fs::path(f).filename().string();
