@@ -25,6 +25,22 @@ find_package(spdlog REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(Threads REQUIRED)
 
+# Python module (python/, docs/python.md): built against Debian's /usr/bin/python3 (which has
+# numpy), not whichever python3 comes first on PATH. Default ON when pybind11 is found.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(HUAUV_PYTHON "Build the huauv Python module (pybind11)" ${pybind11_FOUND})
+if(HUAUV_PYTHON)
+  # The stage libraries are linked into the extension module too.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Git commit for `huauv --version` and output provenance, refreshed at every build.
 set(HUAUV_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 add_custom_target(huauv_git_commit ALL
@@ -35,6 +51,9 @@ add_custom_target(huauv_git_commit ALL
 
 add_subdirectory(lib)
 add_subdirectory(apps)
+if(HUAUV_PYTHON)
+  add_subdirectory(python)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

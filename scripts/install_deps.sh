@@ -7,6 +7,7 @@ PKGS=(
   libeigen3-dev libode-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-h5py python3-numpy python3-yaml
+  pybind11-dev python3-pytest
 )
 missing=()
 for p in "${PKGS[@]}"; do

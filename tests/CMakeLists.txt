@@ -45,3 +45,8 @@ set_tests_properties(training_segments_check PROPERTIES TIMEOUT 60)
 add_test(NAME golden_bit_identity
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/regress.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/golden)
 set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300)
+
+# The Python module's tests (pytest, tests/python/).
+if(HUAUV_PYTHON)
+  add_subdirectory(python)
+endif()

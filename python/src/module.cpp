@@ -1,0 +1,274 @@
+// huauv._core: the navigation task of docs/model.md §5 in the Gymnasium conventions
+// (docs/python.md). The pure-Python package huauv adds the spaces and the gymnasium wrapper.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <cmath>
+
+#include "binding.hpp"
+#include "config/config.hpp"
+#include "experiment/eval.hpp"
+
+namespace huauv::py_binding {
+
+namespace {
+
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::arrived: return "arrived";
+    case Outcome::collision: return "collision";
+    case Outcome::timeout: return "timeout";
+    case Outcome::running: return "running";
+  }
+  return "?";
+}
+
+py::array_t<float> obs_array(const Observation& o) {
+  py::array_t<float> a(kObsDim);
+  std::copy(o.begin(), o.end(), a.mutable_data());
+  return a;
+}
+
+Vector3 to_vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
+
+std::string shape_str(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += std::to_string(a.shape(i)) + (a.ndim() == 1 || i + 1 < a.ndim() ? "," : "");
+  return s + ")";
+}
+
+}  // namespace
+
+Protocol parse_protocol(const std::string& mode) {
+  if (mode == "train") return Protocol::train;
+  if (mode == "test") return Protocol::test;
+  throw py::value_error("mode must be 'train' or 'test', not '" + mode + "'");
+}
+
+Eigen::Vector3d checked_action(const py::handle& action, const char* who) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(action);
+  if (!a) throw py::type_error(std::string(who) + ": action must be an array of 3 numbers");
+  if (a.ndim() != 1 || a.shape(0) != kActDim)
+    throw py::value_error(std::string(who) + ": action must have shape (3,), got shape " + shape_str(a));
+  const Eigen::Vector3d v(a.data()[0], a.data()[1], a.data()[2]);
+  if (!v.allFinite())
+    throw py::value_error(std::string(who) + ": action must be finite, got [" + std::to_string(v[0]) + ", " +
+                          std::to_string(v[1]) + ", " + std::to_string(v[2]) + "]");
+  return v;
+}
+
+EnvSlot::EnvSlot(const ExperimentConfig& cfg, Protocol p, std::uint64_t s) : env(cfg), protocol(p), seed(s) {}
+
+void EnvSlot::reset(std::optional<std::uint64_t> new_seed) {
+  if (new_seed) {
+    seed = *new_seed;
+    next_episode = 0;
+  }
+  const std::uint64_t k = next_episode++;
+  const ExperimentConfig& cfg = env.config();
+  if (protocol == Protocol::train)
+    env.reset_training(Rng::derive(seed, kTrainEpisodeSeedStream + k * 16), k);
+  else
+    env.reset(to_vec(cfg.scenario.start), cfg.scenario.start_yaw, to_vec(cfg.scenario.target), seed + k);
+  started = true;
+  over = false;
+  outcome = Outcome::running;
+  cause = CollisionCause::none;
+  arrived = false;
+}
+
+EnvSlot::Step EnvSlot::step(const Eigen::Vector3d& action) {
+  const StepResult r = env.step(action);
+  Step s;
+  s.reward = r.reward;
+  arrived = r.arrived;
+  cause = r.cause;
+  // Gymnasium: terminated = a terminal state of the task (collision; arrival in the test
+  // protocol, as run_trial ends a trial); truncated = the max_steps time limit.
+  if (r.collision) outcome = Outcome::collision;
+  else if (r.arrived && protocol == Protocol::test) outcome = Outcome::arrived;
+  else if (r.timeout) outcome = Outcome::timeout;
+  s.terminated = outcome == Outcome::collision || outcome == Outcome::arrived;
+  s.truncated = outcome == Outcome::timeout;
+  over = s.terminated || s.truncated;
+  return s;
+}
+
+namespace {
+
+py::dict slot_info(const EnvSlot& e) {
+  const EpisodeState& ep = e.env.episode();
+  py::dict d;
+  d["medium"] = e.env.vehicle().medium() == Medium::air ? "air" : "water";
+  d["t_air"] = ep.t_air;
+  d["t_under"] = ep.t_under;
+  d["outcome"] = outcome_name(e.outcome);
+  d["collision_cause"] = collision_cause_name(e.cause);
+  d["min_range"] = ep.scan.min();
+  d["distance"] = e.env.distance_to_target();
+  d["arrived"] = e.arrived;
+  d["arrivals"] = ep.arrivals;
+  d["step"] = ep.step;
+  d["episode"] = e.next_episode - 1;
+  const Vector3& t = ep.target;
+  d["target"] = py::array_t<double>(3, t.data());
+  return d;
+}
+
+// The single environment; huauv.NavEnv subclasses it in Python and adds the spaces.
+class PyNavEnv {
+ public:
+  PyNavEnv(const py::object& config, std::optional<std::uint64_t> seed, const std::string& mode)
+      : loaded_(load_experiment(config)),
+        slot_(loaded_.cfg, parse_protocol(mode), seed.value_or(loaded_.cfg.seed)) {}
+
+  py::tuple reset(std::optional<std::uint64_t> seed, const py::object& options) {
+    if (!options.is_none()) {
+      const py::dict o = options.cast<py::dict>();
+      if (o.size() != 0)
+        throw py::value_error("NavEnv.reset: options takes no keys (the protocol is the constructor's mode)");
+    }
+    slot_.reset(seed);
+    return py::make_tuple(obs_array(slot_.env.observation()), slot_info(slot_));
+  }
+
+  py::tuple step(const py::handle& action) {
+    if (!slot_.started) throw std::runtime_error("NavEnv.step: call reset() first");
+    if (slot_.over)
+      throw std::runtime_error("NavEnv.step: the episode is over (terminated or truncated); call reset()");
+    const EnvSlot::Step s = slot_.step(checked_action(action, "NavEnv.step"));
+    return py::make_tuple(obs_array(slot_.env.observation()), s.reward, s.terminated, s.truncated, slot_info(slot_));
+  }
+
+  const ExperimentConfig& cfg() const { return loaded_.cfg; }
+  const std::string& source() const { return loaded_.source; }
+  std::string mode() const { return slot_.protocol == Protocol::train ? "train" : "test"; }
+  py::dict state() const {
+    const VehicleState& s = slot_.env.vehicle();
+    py::dict d;
+    d["time"] = s.time;
+    d["position"] = py::array_t<double>(3, s.position.data());
+    const double q[4] = {s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()};
+    d["orientation"] = py::array_t<double>(4, q);
+    d["linear_velocity"] = py::array_t<double>(3, s.linear_velocity.data());
+    d["angular_velocity"] = py::array_t<double>(3, s.angular_velocity.data());
+    d["rotor_speed"] = py::array_t<double>(4, s.rotor_speed.data());
+    d["wind"] = py::array_t<double>(2, s.wind.data());
+    d["current"] = py::array_t<double>(3, s.current.data());
+    return d;
+  }
+
+ private:
+  PyConfig loaded_;
+  EnvSlot slot_;
+};
+
+// huauv.evaluate: `huauv eval`'s path (validate the overridden poses, dump_config, run_eval)
+// with a Python callable (or the Lee baseline) as the policy.
+py::dict evaluate(const py::object& policy, const py::object& config, std::optional<int> trials,
+                  std::optional<std::uint64_t> seed, const py::object& out, std::optional<std::array<double, 3>> start,
+                  std::optional<std::array<double, 3>> target, bool record_trajectories) {
+  const PyConfig c = load_experiment(config);
+  ExperimentConfig checked = c.cfg;
+  EvalOptions opt;
+  if (start) opt.start = Vector3((*start)[0], (*start)[1], (*start)[2]);
+  if (target) opt.target = Vector3((*target)[0], (*target)[1], (*target)[2]);
+  for (int i = 0; i < 3; ++i) {
+    if (opt.start) checked.scenario.start[i] = (*opt.start)[i];
+    if (opt.target) checked.scenario.target[i] = (*opt.target)[i];
+  }
+  try {
+    validate_config(checked, c.source);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) + " (from start/target)");
+  }
+  opt.trials = trials.value_or(c.cfg.eval.trials);
+  if (opt.trials < 1) throw py::value_error("evaluate: trials must be >= 1");
+  opt.seed = seed.value_or(c.cfg.seed);
+  if (!out.is_none()) opt.out = py::module_::import("os").attr("fspath")(out).cast<std::string>();
+  opt.record_trajectories = record_trajectories;
+
+  Policy fn;
+  const bool lee = policy.is_none() || (py::isinstance<py::str>(policy) && policy.cast<std::string>() == "lee");
+  if (!lee) {
+    if (!PyCallable_Check(policy.ptr())) throw py::type_error("evaluate: policy must be a callable, None or 'lee'");
+    fn = [policy](const Observation& o) { return checked_action(policy(obs_array(o)), "evaluate: policy"); };
+  }
+  std::atomic<bool> stop{false};
+  std::vector<TrialResult> results;
+  const EvalSummary s = run_eval(checked, dump_config(checked), opt, fn, stop, [&](int, const TrialResult& r) {
+    results.push_back(r);
+    if (PyErr_CheckSignals() != 0) stop = true;  // Ctrl-C: write the completed trials, then raise
+  });
+  if (PyErr_Occurred()) throw py::error_already_set();
+
+  const auto n = static_cast<py::ssize_t>(results.size());
+  py::array_t<int> success(n), outcome(n), cause(n), steps(n);
+  py::array_t<double> t_air(n), t_under(n), final_distance(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const TrialResult& r = results[i];
+    success.mutable_at(i) = r.success;
+    outcome.mutable_at(i) = static_cast<int>(r.outcome);
+    cause.mutable_at(i) = static_cast<int>(r.cause);
+    steps.mutable_at(i) = r.steps;
+    t_air.mutable_at(i) = r.t_air;
+    t_under.mutable_at(i) = r.t_under;
+    final_distance.mutable_at(i) = r.final_distance;
+  }
+  py::dict per_trial;
+  per_trial["success"] = success;
+  per_trial["outcome"] = outcome;
+  per_trial["collision_cause"] = cause;
+  per_trial["steps"] = steps;
+  per_trial["t_air"] = t_air;
+  per_trial["t_under"] = t_under;
+  per_trial["final_distance"] = final_distance;
+  py::dict d;
+  d["trials"] = s.trials;
+  d["requested"] = s.requested;
+  d["interrupted"] = s.interrupted;
+  d["success_pct"] = s.success_pct;
+  d["t_air_mean"] = s.t_air_mean;
+  d["t_air_std"] = s.t_air_std;
+  d["t_under_mean"] = s.t_under_mean;
+  d["t_under_std"] = s.t_under_std;
+  d["steps_mean"] = s.steps_mean;
+  d["collisions"] = s.collisions;
+  d["timeouts"] = s.timeouts;
+  d["line"] = s.line();
+  d["per_trial"] = per_trial;
+  return d;
+}
+
+}  // namespace
+
+}  // namespace huauv::py_binding
+
+PYBIND11_MODULE(_core, m) {
+  using namespace huauv;
+  using namespace huauv::py_binding;
+  m.doc() = "huauv simulator core (see docs/python.md)";
+  py::register_exception<ConfigError>(m, "ConfigError", PyExc_ValueError);
+  m.attr("OBS_DIM") = kObsDim;
+  m.attr("ACT_DIM") = kActDim;
+
+  py::class_<PyNavEnv>(m, "NavEnv", py::dynamic_attr())
+      .def(py::init<const py::object&, std::optional<std::uint64_t>, const std::string&>(), py::arg("config"),
+           py::kw_only(), py::arg("seed") = py::none(), py::arg("mode") = "train")
+      .def("reset", &PyNavEnv::reset, py::kw_only(), py::arg("seed") = py::none(), py::arg("options") = py::none())
+      .def("step", &PyNavEnv::step, py::arg("action"))
+      .def_property_readonly("mode", &PyNavEnv::mode)
+      .def_property_readonly("source", &PyNavEnv::source)
+      .def_property_readonly("config_yaml", [](const PyNavEnv& e) { return dump_config(e.cfg()); })
+      .def_property_readonly("max_steps", [](const PyNavEnv& e) { return e.cfg().task.max_steps; })
+      .def_property_readonly("step_duration", [](const PyNavEnv& e) { return e.cfg().task.step_duration; })
+      .def_property_readonly("no_return", [](const PyNavEnv& e) { return e.cfg().sensor.no_return; })
+      .def_property_readonly("vehicle_state", &PyNavEnv::state);
+
+  m.def("evaluate", &evaluate, py::arg("policy"), py::arg("config"), py::kw_only(), py::arg("trials") = py::none(),
+        py::arg("seed") = py::none(), py::arg("out") = py::none(), py::arg("start") = py::none(),
+        py::arg("target") = py::none(), py::arg("record_trajectories") = true);
+
+  bind_vec_env(m);
+}

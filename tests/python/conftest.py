@@ -1,0 +1,34 @@
+"""Shared paths for the Python API tests (CTest sets these; defaults fit a build/ tree)."""
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.environ.get("HUAUV_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+BUILD = os.path.join(ROOT, "build")
+sys.path.insert(0, os.path.join(BUILD, "python"))  # after PYTHONPATH, for a bare `pytest tests/python`
+
+
+def config(name):
+    return os.path.join(ROOT, "configs", name)
+
+
+@pytest.fixture
+def huauv_bin():
+    return os.environ.get("HUAUV_BIN", os.path.join(BUILD, "apps", "huauv"))
+
+
+@pytest.fixture
+def trace_bin():
+    return os.environ.get("HUAUV_TRACE_BIN", os.path.join(BUILD, "tests", "python", "nav_env_trace"))
+
+
+@pytest.fixture
+def tmp(tmp_path):
+    return tmp_path
+
+
+def run(*cmd):
+    r = subprocess.run([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return r
