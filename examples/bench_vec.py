@@ -46,13 +46,13 @@ def main():
     ap.add_argument("--bin", default=os.environ.get("HUAUV_BIN", os.path.join(ROOT, "build", "apps", "huauv")))
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     args = ap.parse_args()
-    cpp = cpp_env_steps_per_s(args.bin, args.config, args.seconds)
-    print(f"C++ loop (huauv bench, 1 thread): {cpp:.0f} env steps/s")
-    print(f"{'N':>4} {'threads':>7} {'steps/s':>10} {'vs C++':>8}")
+    # The C++ loop is measured next to each VecNavEnv run (a busy machine drifts).
+    print(f"{'N':>4} {'threads':>7} {'steps/s':>10} {'C++ loop':>10} {'vs C++':>8}")
     for n in (1, 8, 64):
         for t in sorted({1, min(n, args.threads)}):
+            cpp = cpp_env_steps_per_s(args.bin, args.config, args.seconds)
             sps = vec_steps_per_s(n, t, args.config, args.seconds)
-            print(f"{n:>4} {t:>7} {sps:>10.0f} {sps / cpp:>7.2f}x" +
+            print(f"{n:>4} {t:>7} {sps:>10.0f} {cpp:>10.0f} {sps / cpp:>7.2f}x" +
                   (f"   (Python overhead {100 * (1 - sps / cpp):+.1f} %)" if t == 1 else ""))
 
 

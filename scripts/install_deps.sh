@@ -8,6 +8,8 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-h5py python3-numpy python3-yaml
   pybind11-dev python3-pytest
+  # examples/sac_cleanrl.py and its test only (the test is skipped without them)
+  python3-torch libopenblas0-pthread
 )
 missing=()
 for p in "${PKGS[@]}"; do
