@@ -27,7 +27,9 @@ find_package(Threads REQUIRED)
 
 # Python module (python/, docs/python.md): built against Debian's /usr/bin/python3 (which has
 # numpy), not whichever python3 comes first on PATH. Default ON when pybind11 is found.
-if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+if(NOT DEFINED Python_EXECUTABLE AND DEFINED Python3_EXECUTABLE)
+  set(Python_EXECUTABLE ${Python3_EXECUTABLE})
+elseif(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)

@@ -1,6 +1,7 @@
 """Gymnasium contract of huauv.NavEnv (docs/python.md): spaces, the 5-tuple, terminated vs
 truncated, seeding, bad actions, out-of-bounds actions, config forms and errors."""
 import math
+import os
 import pathlib
 
 import numpy as np
@@ -198,6 +199,15 @@ def test_config_errors_match_the_command_line(tmp, huauv_bin):
         huauv.NavEnv(42)
     with pytest.raises(ValueError, match="mode"):
         huauv.NavEnv(ENV1, mode="play")
+
+
+def test_core_does_not_need_gymnasium():
+    import subprocess
+    import sys
+    code = "import sys, huauv; huauv.NavEnv('default').reset(); print('gymnasium' in sys.modules)"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    r = subprocess.run([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, check=True, env=env)
+    assert r.stdout.strip() == "False"
 
 
 def test_gymnasium_make():
