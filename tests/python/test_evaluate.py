@@ -32,7 +32,7 @@ def assert_same_file(a, b):
 
 
 @pytest.mark.parametrize("name, trials, seed", [("lee_env1_water_air.yaml", 3, 0), ("lee_env2_air_water.yaml", 3, 7),
-                                                 ("lee_env1_air_water.yaml", 2, 100)])
+                                                 ("lee_env1_air_water.yaml", 2, 100), ("lee_env2_water_air.yaml", 2, 1)])
 def test_lee_matches_huauv_eval(tmp, huauv_bin, name, trials, seed):
     cli, py = tmp / "cli.h5", tmp / "py.h5"
     r = run(huauv_bin, "eval", config(name), "--trials", trials, "--seed", seed, "--out", cli)
