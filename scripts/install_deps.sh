@@ -10,6 +10,9 @@ PKGS=(
   libeigen3-dev libode-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-h5py python3-numpy python3-yaml python3-scipy
+  pybind11-dev python3-pytest
+  # examples/sac_cleanrl.py and its test only (the test is skipped without them)
+  python3-torch libopenblas0-pthread
 )
 # Optional group: the Snakemake workflow and the SLURM test (scripts/slurm_local.sh).
 if [ "${1:-}" = "--slurm" ]; then

@@ -70,3 +70,8 @@ add_test(NAME slurm_profile_local_cluster
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh ${CMAKE_BINARY_DIR}/slurm_test)
 set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 420 LABELS slurm
                      SKIP_RETURN_CODE 77)
+
+# The Python module's tests (pytest, tests/python/).
+if(HUAUV_PYTHON)
+  add_subdirectory(python)
+endif()
