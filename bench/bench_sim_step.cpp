@@ -1,4 +1,4 @@
-// Cost of one physics step and one 20-beam range scan (SPEC performance target: a whole env step
+// Cost of one physics step and one 20-beam range scan (performance target, docs/model.md §8: a whole env step
 // = 20 physics steps + 20 controller calls + 1 scan at >= 10 000 env steps/s on one core).
 #include <benchmark/benchmark.h>
 

@@ -2,7 +2,7 @@
 """Splits the training episodes of train.h5 files into their flight segments, by medium, and
 reports how often each kind of segment reached its target.
 
-A training episode flies to one target after another (SPEC §5): segment k of an episode flies
+A training episode flies to one target after another (docs/model.md §5): segment k of an episode flies
 to its (k+1)-th target, and an episode with n arrivals has flown n segments to the end and
 ended inside segment n (collision or time-out). The targets alternate between water and air,
 the first in water on even episodes and in air on odd ones (NavEnv::reset_training, tested in

@@ -13,7 +13,7 @@ grep -q '^2,Water-Air,LEE,env2_water_air_lee.h5,10,.*,0.00,lee$' "$OUT/table2_se
   || { echo "table2_seeds.csv LEE row"; cat "$OUT/table2_seeds.csv"; exit 1; }
 grep -q '^1,Air-Water,DDPG,env1_air_water_ddpg_s0.h5,10,.*,deterministic$' "$OUT/table2_seeds.csv" \
   || { echo "table2_seeds.csv DDPG row not deterministic"; cat "$OUT/table2_seeds.csv"; exit 1; }
-if grep -q "Not the SPEC" "$OUT/table2.md"; then echo "table2.md flags a deterministic run"; exit 1; fi
+if grep -q "Not the docs/model.md" "$OUT/table2.md"; then echo "table2.md flags a deterministic run"; exit 1; fi
 for f in fig_rewards_env1 fig_rewards_env2 fig_cmd_env1_air_water fig_cmd_env2_water_air fig_traj_env1_air_water fig_traj_env2_water_air; do
   [ -s "$OUT/figures/$f.png" ] && [ -s "$OUT/figures/$f.pdf" ] || { echo "missing figure $f"; exit 1; }
 done

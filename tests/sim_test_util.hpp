@@ -1,4 +1,4 @@
-// Shared by the tests/test_sim_*.cpp files: every simulator parameter at its SPEC default.
+// Shared by the tests/test_sim_*.cpp files: every simulator parameter at its docs/model.md default.
 #pragma once
 #include "sim/simulator.hpp"
 

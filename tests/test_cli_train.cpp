@@ -223,7 +223,7 @@ TEST(CliEval, ExploreIsReproduciblePerTrialAndOffByDefault) {
   EXPECT_TRUE(eval_rows(a) == eval_rows(b));
   EXPECT_TRUE(row(eval_rows(a), 2) == eval_rows(c));
   EXPECT_FALSE(eval_rows(a) == eval_rows(d));
-  // `huauv report` marks the sampled file as outside the SPEC §5 protocol, and only that one.
+  // `huauv report` marks the sampled file as outside the docs/model.md §5 protocol, and only that one.
   const fs::path rep = tmp("explore_report");
   fs::remove_all(rep);
   fs::create_directories(rep / "eval");
@@ -232,7 +232,7 @@ TEST(CliEval, ExploreIsReproduciblePerTrialAndOffByDefault) {
   const CmdResult r = run("report " + rep.string());
   ASSERT_EQ(r.rc, 0) << r.out;
   const std::string md = slurp(rep / "table2.md"), seeds = slurp(rep / "table2_seeds.csv");
-  EXPECT_NE(md.find("Not the SPEC §5 protocol:** 1 evaluation file(s)"), std::string::npos) << md;
+  EXPECT_NE(md.find("Not the docs/model.md §5 protocol:** 1 evaluation file(s)"), std::string::npos) << md;
   EXPECT_NE(md.find("`env1_air_water_sac_s0.h5` (explore)."), std::string::npos) << md;
   EXPECT_EQ(md.find("env1_air_water_sac_s1.h5` ("), std::string::npos) << md;
   EXPECT_NE(seeds.find("env1_air_water_sac_s0.h5,3,"), std::string::npos) << seeds;
@@ -264,7 +264,7 @@ TEST(CliEval, ContinueTrainingUpdatesInNineOfTenTrialsAndIsReproducible) {
   EXPECT_EQ(upd[10], upd[9]);  // deterministic again, past the warmup of 64
   EXPECT_EQ(upd[11] - upd[10], steps[11]);
   EXPECT_TRUE(huauv::io::H5Reader(d.string()).read_i64("/eval/updates") == std::vector<std::int64_t>(12, 0));
-  // The report marks it as outside the SPEC §5 protocol.
+  // The report marks it as outside the docs/model.md §5 protocol.
   const fs::path rep = tmp("continued_report");
   fs::remove_all(rep);
   fs::create_directories(rep / "eval");

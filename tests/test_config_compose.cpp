@@ -164,7 +164,7 @@ TEST(Compose, SourcesNameTheFileTheOptionOrTheDefault) {
   EXPECT_GT(r.sources.size(), 100u);
 }
 
-// SPEC §6: DDPG tau 0.001 and Huber (the authors' code), SAC and TD3 tau 0.01 and MSE.
+// docs/model.md §6: DDPG tau 0.001 and Huber (the authors' code), SAC and TD3 tau 0.01 and MSE.
 TEST(Compose, MethodDefaultsAreResolvedAndSentinelsOnlyReadFromStoredConfigs) {
   const ExperimentConfig sac = parse_config("method: sac\n", "t.yaml");
   EXPECT_DOUBLE_EQ(*sac.agent.tau, 0.01);
@@ -202,7 +202,7 @@ TEST(Compose, MethodDefaultsAreResolvedAndSentinelsOnlyReadFromStoredConfigs) {
   EXPECT_EQ(dump_config(old), dumped);
 }
 
-// Table II (SPEC §5): env 1 flies between (0, 0, 2.5) in air and (2, 3, -1) under water, env 2
+// Table II (docs/model.md §5): env 1 flies between (0, 0, 2.5) in air and (2, 3, -1) under water, env 2
 // between (0, 0, 2.5) and (3.6, -2.4, -1).
 TEST(Compose, NamedTestsSetStartAndTargetUnlessALaterLayerDoes) {
   const Scenario e1 = scenario_env1(), e2 = scenario_env2();

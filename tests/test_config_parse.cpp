@@ -26,11 +26,11 @@ std::filesystem::path tmpdir() {
 TEST(Config, TwoLineConfigIsCompleteWithSpecDefaults) {
   const auto c = parse_config("scenario: env1\nmethod: lee\n", "t.yaml");
   EXPECT_EQ(c.method, Method::lee);
-  EXPECT_DOUBLE_EQ(c.vehicle.mass, 2.079);            // SPEC §2
+  EXPECT_DOUBLE_EQ(c.vehicle.mass, 2.079);            // docs/model.md §2
   EXPECT_DOUBLE_EQ(c.vehicle.force_constant, 8.54858e-6);
   EXPECT_DOUBLE_EQ(c.medium.fluid_density, 1028.0);
-  EXPECT_DOUBLE_EQ(c.lee.velocity_gain[2], 4.7);      // SPEC §4
-  EXPECT_DOUBLE_EQ(c.scenario.floor_z, -1.4);         // SPEC §1
+  EXPECT_DOUBLE_EQ(c.lee.velocity_gain[2], 4.7);      // docs/model.md §4
+  EXPECT_DOUBLE_EQ(c.scenario.floor_z, -1.4);         // docs/model.md §1
   EXPECT_TRUE(c.scenario.risers.empty());
   EXPECT_EQ(c.sensor.beams, 20);
   EXPECT_EQ(c.task.max_steps, 500);

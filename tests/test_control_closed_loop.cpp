@@ -1,5 +1,5 @@
-// Closed-loop Lee controller + simulator tests (SPEC §2 "the effect that shapes the paper's
-// timings", SPEC §4). Physics and control both at 100 Hz, controller called every step.
+// Closed-loop Lee controller + simulator tests (docs/model.md §2 "the effect that shapes the paper's
+// timings", docs/model.md §4). Physics and control both at 100 Hz, controller called every step.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,7 +27,7 @@ struct Rig {
   LeeController lee;
 };
 
-// Peak overshoot (fraction of the step) of the linearised x loop of SPEC §4:
+// Peak overshoot (fraction of the step) of the linearised x loop of docs/model.md §4:
 //   (m + m_A) x'' = m g theta - d x',  J_y theta'' = -k_R (theta - theta_d) - k_w theta',
 //   theta_d = -(k_p (x - x_ref) + k_v x') / (m_ctrl g),
 // with the motors as a first-order lag tau_m on the tilt and one control period of delay.
@@ -145,7 +145,7 @@ TEST(ClosedLoop, PositionStepInAirPhysicalMedium) {
   EXPECT_LT(r.max_z_dev, 0.05);
 }
 
-// As-published medium: SPEC §2 says the original applied added mass in air too, so the body
+// As-published medium: docs/model.md §2 says the original applied added mass in air too, so the body
 // is ~2.079 + 1.93 kg heavier to accelerate: zeta = 4.7 / (2 sqrt(4 * 4.009)) = 0.59, ideal
 // overshoot ~10 %, and the attitude lag (now with the added rotational inertia) no longer
 // helps. The linear model of predicted_overshoot() gives the reference; allow +4 points for
@@ -171,7 +171,7 @@ TEST(ClosedLoop, PositionStepInAirAsPublishedMedium) {
 }
 
 // ---------------------------------------------------------------------------------------
-// SPEC §2: buoyancy F_b = rho V g = 1028 * 1e-4 * 9.81 = 1.0085 N against a velocity loop with
+// docs/model.md §2: buoyancy F_b = rho V g = 1028 * 1e-4 * 9.81 = 1.0085 N against a velocity loop with
 // gain 4.7 and no integrator. With the zero-position-error bridge the vertical balance is
 //   F_b - dm g - k_v (v_z - v_ref) = 0  ->  v_z = v_ref + (F_b - dm g) / k_v
 // (quadratic/linear damping, 0.05 N s/m, is a 1 % correction; in the as-published model its

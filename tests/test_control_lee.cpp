@@ -1,4 +1,4 @@
-// Pure Lee controller tests (SPEC §4): no simulator object code needed.
+// Pure Lee controller tests (docs/model.md §4): no simulator object code needed.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -93,7 +93,7 @@ TEST(LeeController, AllocationReproducesDemand) {
   }
 }
 
-// Independent re-derivation of SPEC §4 for a generic state, then check that A w^2 of the
+// Independent re-derivation of docs/model.md §4 for a generic state, then check that A w^2 of the
 // controller's (unclamped) output equals [J alpha; T].
 TEST(LeeController, FullPipelineMatchesSpecFormulas) {
   const LeeParams lee;
@@ -289,7 +289,7 @@ TEST(TrajectoryReference, ConstantSpeedAlongTheSegmentThenAtTarget) {
   EXPECT_EQ(r.yaw, 0.0);
   EXPECT_EQ(r.yaw_rate, 0.0);
   EXPECT_EQ(trajectory_reference(a, b, 0.5, 0.0).position, a);
-  // From arrival (t = 5 / 0.5 = 10 s) on, and for speed 0, it is the SPEC §4 step reference.
+  // From arrival (t = 5 / 0.5 = 10 s) on, and for speed 0, it is the docs/model.md §4 step reference.
   for (const LeeReference& q : {trajectory_reference(a, b, 0.5, 10.0), trajectory_reference(a, b, 0.5, 50.0),
                                 trajectory_reference(a, b, 0.0, 1.0), trajectory_reference(b, b, 0.5, 1.0)}) {
     EXPECT_EQ(q.position, b);

@@ -146,7 +146,7 @@ TEST(NavEnv, LeeBaselineArrivesAndFloorIsACollision) {
   EXPECT_GT(env.vehicle().position.z(), -1.4 + 0.045);  // box half-height: margin hit before contact
 }
 
-// Table II env 1 air -> water for the Lee baseline. The SPEC §4 step reference asks for a 3.5 m
+// Table II env 1 air -> water for the Lee baseline. The docs/model.md §4 step reference asks for a 3.5 m
 // descent at once: thrust saturates at zero and the z loop (k_p 6, k_v 4.7, with the in-air added
 // mass) overshoots the target at z = -1.0 past the floor bound -1.3. A 0.25 m/s trajectory
 // reference tracks the segment and arrives; the vehicle lags the reference, so it arrives after
@@ -313,7 +313,7 @@ MirrorError fly_mirrored(const std::string& extra) {
 
 // The tank, the risers, the start pose, the rotor layout, the sensor fan, the Lee controller and
 // the medium model are symmetric under y -> -y, except two terms of the original vehicle: RotorS's
-// rotor rolling moment, which has no spin sign, and the off-diagonal added mass (SPEC §2). Without
+// rotor rolling moment, which has no spin sign, and the off-diagonal added mass (docs/model.md §2). Without
 // them a mirrored flight is the mirror image to rounding (results/sensitivity.md, "Mirror test").
 TEST(NavEnv, MirrorImageFlightIsMirroredExceptTheChiralTerms) {
   const MirrorError sym = fly_mirrored(

@@ -166,7 +166,7 @@ TEST(SacGradient, TwinCriticLoss) {
   Rng init(11);
   SacLearner<double> L(small_params(), kObs, kAct, kN, init);
   const Data d(12);
-  // MSE (SPEC §6) and Huber (agent.critic_loss: huber, configs/agents/sac_results.yaml).
+  // MSE (docs/model.md §6) and Huber (agent.critic_loss: huber, configs/agents/sac_results.yaml).
   for (LossKind kind : {LossKind::mse, LossKind::huber}) {
     auto loss = [&] { return L.critic_loss(d.s.data(), d.a.data(), d.y.data(), kN, kind); };
     check_gradient(L.q1, loss, kind == LossKind::huber ? "SAC Q1 (Huber)" : "SAC Q1");
@@ -317,7 +317,7 @@ TEST(Td3Targets, SmoothedClippedDoubleQ) {
 
 }  // namespace
 
-// agent.critic_loss left unset keeps each method's paper loss (SPEC §6: DDPG Huber in the
+// agent.critic_loss left unset keeps each method's paper loss (docs/model.md §6: DDPG Huber in the
 // authors' code, SAC MSE); an explicit value applies to every method.
 TEST(CriticLoss, AutoIsPerMethodAndAnExplicitValueWins) {
   AgentParams p;

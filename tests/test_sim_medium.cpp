@@ -1,4 +1,4 @@
-// Medium model (SPEC §2): added mass, Coriolis, damping, profiles, thrust factor, current.
+// Medium model (docs/model.md §2): added mass, Coriolis, damping, profiles, thrust factor, current.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Range sensor (SPEC §3) against analytic ray distances.
+// Range sensor (docs/model.md §3) against analytic ray distances.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Wind (SPEC §2): discrete OU per horizontal axis, held per period, acting only via rotor drag
+// Wind (docs/model.md §2): discrete OU per horizontal axis, held per period, acting only via rotor drag
 // in air.
 #include <gtest/gtest.h>
 

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   eval->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- train
-  auto* train = app.add_subcommand("train", "Train a DDPG, SAC or TD3 agent (SPEC §5 protocol)");
+  auto* train = app.add_subcommand("train", "Train a DDPG, SAC or TD3 agent (docs/model.md §5 protocol)");
   std::string train_config, train_out = "run";
   std::optional<std::string> train_episodes, train_keep_every, train_seed;
   bool train_resume = false;

@@ -1,5 +1,5 @@
 // Mean and standard deviation over the trials of an evaluation (the paper's "mean ± std over
-// 100 trials", SPEC §7), in one place so that `huauv eval` and `huauv report` agree to the bit.
+// 100 trials", docs/model.md §7), in one place so that `huauv eval` and `huauv report` agree to the bit.
 #pragma once
 #include <cmath>
 #include <vector>

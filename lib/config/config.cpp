@@ -23,8 +23,8 @@
 namespace huauv {
 
 const char* const kDefaultConfigYaml =
-    "# huauv embedded default: Lee baseline, env 1, air -> water (SPEC §5 Table II), on the default\n"
-    "# 0.25 m/s trajectory reference (lee.reference_speed 0, the SPEC §4 step, overshoots the floor)\n"
+    "# huauv embedded default: Lee baseline, env 1, air -> water (docs/model.md §5 Table II), on the default\n"
+    "# 0.25 m/s trajectory reference (lee.reference_speed 0, the docs/model.md §4 step, overshoots the floor)\n"
     "scenario: env1\n"
     "method: lee\n";
 
@@ -944,7 +944,7 @@ void validate_impl(const ExperimentConfig& c, const ParseContext& ctx) {
     throw ConfigError(locate(ctx.origins, ctx.source, key, YAML::Mark::null_mark()) + ": " + msg);
   };
   const Scenario& s = c.scenario;
-  // Rates (SPEC §3-§4): physics divides control, control divides the env step.
+  // Rates (docs/model.md §3-§4): physics divides control, control divides the env step.
   const double ratio_pc = c.sim.control_dt / c.sim.physics_dt;
   if (std::fabs(ratio_pc - std::round(ratio_pc)) > 1e-9 || std::round(ratio_pc) < 1)
     fail("sim.physics_dt", "must divide sim.control_dt (" + fmt_num(c.sim.control_dt) + ")");

@@ -1,6 +1,6 @@
 // YAML experiment specs -> typed ExperimentConfig. A config file may start from other files
 // (`base:`), and the command line may override any key (`--set key.path=value`); every key is
-// optional and defaults to SPEC.md. Unknown keys, wrong types, non-finite or out-of-range
+// optional and defaults to docs/model.md. Unknown keys, wrong types, non-finite or out-of-range
 // numbers, and start/target poses outside the tank or inside a riser are rejected with
 // "file:line:col: key: reason", where `file` names the chain of files that included it
 // ("a.yaml includes b.yaml") or the option that set it ("--set agent.tau=abc"). User guide:

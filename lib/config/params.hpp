@@ -1,4 +1,4 @@
-// Typed experiment parameters. Every default is the SPEC.md default (section cited per block),
+// Typed experiment parameters. Every default is the docs/model.md default (section cited per block),
 // so an empty section is a complete, faithful experiment. These are immutable *model* data;
 // mutable state lives in the sim/env/rl classes (MuJoCo model/data split).
 #pragma once
@@ -16,7 +16,7 @@ using Vec4d = std::array<double, 4>;
 using Vec6d = std::array<double, 6>;
 using Mat3d = std::array<double, 9>;  // row-major
 
-// SPEC §1: a static vertical cylinder ("drilling riser").
+// docs/model.md §1: a static vertical cylinder ("drilling riser").
 struct Riser {
   double x = 0.0, y = 0.0;
   double radius = 0.6;
@@ -32,7 +32,7 @@ struct ScenarioTest {
   Vec3d target = {0.0, 0.0, 0.0};
 };
 
-// SPEC §1: tank, floor, ceiling, obstacles, and the start/target pair. The built-in scenarios
+// docs/model.md §1: tank, floor, ceiling, obstacles, and the start/target pair. The built-in scenarios
 // are configs/scenarios/env1.yaml and env2.yaml, compiled in (scenario_env1(), scenario_env2()).
 struct Scenario {
   std::string name = "env1";
@@ -58,7 +58,7 @@ struct Rotor {
   int direction;   // +1 ccw, -1 cw
 };
 
-// SPEC §2: rigid body, rotors, motors.
+// docs/model.md §2: rigid body, rotors, motors.
 struct VehicleParams {
   double mass = 2.079;
   Vec3d inertia = {0.0347563, 0.0458929, 0.0977};
@@ -101,7 +101,7 @@ struct WavesParams {
   double direction = 0.0;  // d, rad: the waves travel towards (cos d, sin d)
 };
 
-// SPEC §2: medium model (UUV Simulator "fossen" as the original vehicle used it).
+// docs/model.md §2: medium model (UUV Simulator "fossen" as the original vehicle used it).
 struct MediumParams {
   MediumProfile profile = MediumProfile::as_published;  // the medium model
   double fluid_density = 1028.0;
@@ -122,7 +122,7 @@ struct MediumParams {
   WavesParams waves{};
 };
 
-// SPEC §2: OU wind, air only, stepped and held once per `period` s.
+// docs/model.md §2: OU wind, air only, stepped and held once per `period` s.
 struct WindParams {
   bool enabled = true;
   double theta = 0.15;
@@ -133,7 +133,7 @@ struct WindParams {
 
 enum class CurrentModel { none, constant, ou };
 
-// SPEC §2: water current (zero by default).
+// docs/model.md §2: water current (zero by default).
 struct CurrentParams {
   CurrentModel model = CurrentModel::none;
   Vec3d velocity = {0.0, 0.0, 0.0};  // constant current, or OU mean
@@ -142,7 +142,7 @@ struct CurrentParams {
   double period = 1.0;
 };
 
-// SPEC §3: 20 body-fixed beams.
+// docs/model.md §3: 20 body-fixed beams.
 struct SensorParams {
   int beams = 20;
   double fov_min_deg = -135.0;
@@ -156,14 +156,14 @@ struct SensorParams {
   double range_max_water = 10.0;
 };
 
-// SPEC §1, §3, §4: integration and control rates.
+// docs/model.md §1, §3, §4: integration and control rates.
 struct SimParams {
   double physics_dt = 0.01;   // <= 0.01, divides control_dt
   double control_dt = 0.01;   // Lee runs at 100 Hz
   double gravity = 9.81;
 };
 
-// SPEC §4: Lee geometric tracking controller (RotorS form).
+// docs/model.md §4: Lee geometric tracking controller (RotorS form).
 struct LeeParams {
   Vec3d position_gain = {4.0, 4.0, 6.0};
   Vec3d velocity_gain = {4.7, 4.7, 4.7};
@@ -171,17 +171,17 @@ struct LeeParams {
   Vec3d angular_rate_gain = {0.4, 0.52, 0.18};
   double mass = 2.07675;
   double gravity = 9.81;
-  // Lee baseline only. 0: the SPEC §4 step reference (position reference at the target from
+  // Lee baseline only. 0: the docs/model.md §4 step reference (position reference at the target from
   // the first step). > 0: the reference moves from the start to the target along the straight
   // segment at this speed (m/s), with the matching velocity reference, as a RotorS trajectory.
   // Default 0.25 m/s, the agents' speed limit: the protocol of Table II's Lee rows (docs/configs.md).
   double reference_speed = 0.25;
-  // inertia for the controller model = VehicleParams::inertia (SPEC §4 "J as above")
+  // inertia for the controller model = VehicleParams::inertia (docs/model.md §4 "J as above")
 };
 
-// SPEC §4-§5: action scaling, reward, termination, training goal sampler.
+// docs/model.md §4-§5: action scaling, reward, termination, training goal sampler.
 struct TaskParams {
-  double step_duration = 0.2;   // one scan, SPEC §3
+  double step_duration = 0.2;   // one scan, docs/model.md §3
   int max_steps = 500;
   double v_max = 0.25;          // forward speed (a0+1)/2 * v_max
   double vz_max = 0.25;
@@ -197,7 +197,7 @@ struct TaskParams {
   // Delay from observation to actuation (s, a whole number of sim.control_dt, below
   // step_duration): for this long into each step the previous action still drives the
   // velocity reference. 0 = huauv's default; the original Gazebo/ROS stack computed actions
-  // while the physics ran on in real time (SPEC §8).
+  // while the physics ran on in real time (docs/model.md §8).
   double action_latency = 0.0;
   // goal sampler (training)
   Vec2d goal_x = {0.0, 3.9};
@@ -213,7 +213,7 @@ enum class Method { lee, ddpg, sac, td3 };
 enum class CriticLoss { huber, mse };
 enum class AgentNoise { ou, gaussian };
 
-// SPEC §6 (issue 3): networks and optimisation. Paper preset is the default.
+// docs/model.md §6 (issue 3): networks and optimisation. Paper preset is the default.
 struct AgentParams {
   std::vector<int> actor_hidden = {512, 512, 512};
   std::vector<int> critic_hidden = {512, 512, 512};
@@ -262,7 +262,7 @@ struct TrainParams {
 
 struct EvalParams {
   int trials = 100;
-  // false (SPEC §5): the DDPG/TD3 actor without noise, the SAC mean action through tanh.
+  // false (docs/model.md §5): the DDPG/TD3 actor without noise, the SAC mean action through tanh.
   // true: act as in a training episode, which is what the authors' published scripts did in
   // their test runs (is_training stays True): SAC samples its policy, DDPG and TD3 add their
   // exploration noise at noise_sigma. The noise stream of trial i comes from its seed S + i.
@@ -278,7 +278,7 @@ struct EvalParams {
   double restart_alpha = 1.0;
 };
 
-// Built-in scenarios (SPEC §1), parsed from the compiled-in configs/scenarios/env{1,2}.yaml.
+// Built-in scenarios (docs/model.md §1), parsed from the compiled-in configs/scenarios/env{1,2}.yaml.
 Scenario scenario_env1();
 Scenario scenario_env2();
 
@@ -299,7 +299,7 @@ struct ExperimentConfig {
   EvalParams eval;
 };
 
-// The per-method defaults of the agent keys a config leaves out (SPEC §6): DDPG tau 0.001 and
+// The per-method defaults of the agent keys a config leaves out (docs/model.md §6): DDPG tau 0.001 and
 // a Huber critic loss (the authors' code), SAC and TD3 tau 0.01 and MSE.
 inline double default_tau(Method m) { return m == Method::ddpg ? 0.001 : 0.01; }
 inline CriticLoss default_critic_loss(Method m) { return m == Method::ddpg ? CriticLoss::huber : CriticLoss::mse; }

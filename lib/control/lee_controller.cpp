@@ -1,4 +1,4 @@
-// Lee geometric tracking controller, RotorS LeePositionController form (SPEC §4).
+// Lee geometric tracking controller, RotorS LeePositionController form (docs/model.md §4).
 #include "control/lee_controller.hpp"
 
 #include <algorithm>

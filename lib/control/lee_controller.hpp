@@ -1,4 +1,4 @@
-// Lee geometric tracking controller in the form RotorS implements it (SPEC §4), and the
+// Lee geometric tracking controller in the form RotorS implements it (docs/model.md §4), and the
 // velocity-command bridge that turns an agent action into Lee references. Plain classes,
 // no I/O, no framework (RotorS style).
 #pragma once
@@ -34,13 +34,13 @@ class LeeController {
   Vector3 normalized_rate_gain_;       // k_omega / J
 };
 
-// SPEC §4: action a in [-1,1]^3 -> Lee reference. Forward speed (a0+1)/2 v_max along yaw+delta,
+// docs/model.md §4: action a in [-1,1]^3 -> Lee reference. Forward speed (a0+1)/2 v_max along yaw+delta,
 // vertical speed a1 vz_max, yaw-rate reference delta = a2 yaw_max; position reference = current
 // position (zero position error), yaw reference = current yaw, zero feed-forward acceleration.
 LeeReference velocity_command_reference(const Eigen::Vector3d& action, const VehicleState& state,
                                         const TaskParams& task);
 
-// SPEC §4 "Lee baseline": position reference at the target, yaw 0, zero velocity reference.
+// docs/model.md §4 "Lee baseline": position reference at the target, yaw 0, zero velocity reference.
 LeeReference position_reference(const Vector3& target);
 // Lee baseline with lee.reference_speed > 0: the reference point leaves `start` at time 0 and
 // moves to `target` in a straight line at `speed` (m/s), velocity reference speed along the

@@ -70,7 +70,7 @@ Vector3 NavEnv::sample_goal(bool water, const Vector3& previous, Rng& rng) const
   const TaskParams& t = cfg_.task;
   const Scenario& s = cfg_.scenario;
   const auto& zr = water ? t.goal_z_water : t.goal_z_air;
-  // Rejection sampling (SPEC §5); bounded so a config with no admissible goal fails loudly.
+  // Rejection sampling (docs/model.md §5); bounded so a config with no admissible goal fails loudly.
   for (int attempt = 0; attempt < 100000; ++attempt) {
     const double x = rng.uniform(t.goal_x[0], t.goal_x[1]);
     const double y = rng.uniform(t.goal_y[0], t.goal_y[1]);
@@ -122,14 +122,14 @@ StepResult NavEnv::advance(RefFn&& reference, const Eigen::Vector3d& action) {
       if (sim_->state().medium() == Medium::air) ep_.t_air += dt;
       else ep_.t_under += dt;
     }
-    // Geometric bounds and physical contact end the episode at once (SPEC §5).
+    // Geometric bounds and physical contact end the episode at once (docs/model.md §5).
     const double z = sim_->state().position.z();
     if (sim_->contact()) r.cause = CollisionCause::contact;
     else if (z < s.floor_z + t.floor_margin) r.cause = CollisionCause::floor;
     else if (z > s.ceiling_z) r.cause = CollisionCause::ceiling;
     r.collision = r.cause != CollisionCause::none;
   }
-  // One scan per env step (5 Hz sensor, SPEC §3); a near return is a collision.
+  // One scan per env step (5 Hz sensor, docs/model.md §3); a near return is a collision.
   ep_.scan = sim_->range_scan();
   if (!r.collision && ep_.scan.min() < t.collision_range) {
     r.collision = true;
@@ -144,7 +144,7 @@ StepResult NavEnv::advance(RefFn&& reference, const Eigen::Vector3d& action) {
     r.reward = t.reward_arrive;
     ++ep_.arrivals;
     if (ep_.training) {
-      // Arrival does not end a training episode: a new target is drawn (SPEC §5).
+      // Arrival does not end a training episode: a new target is drawn (docs/model.md §5).
       if (t.teleport_on_arrival) {
         sim_->reset(to_vec(s.start), s.start_yaw, goal_rng_.next_u64());
         ep_.scan = sim_->range_scan();
@@ -174,7 +174,7 @@ StepResult NavEnv::step(const Eigen::Vector3d& action_in) {
 }
 
 StepResult NavEnv::step_lee_baseline() {
-  // trajectory_reference is the SPEC §4 step reference for reference_speed 0. It is evaluated
+  // trajectory_reference is the docs/model.md §4 step reference for reference_speed 0. It is evaluated
   // at the start of each control step, on the control-step clock.
   const double speed = cfg_.lee.reference_speed;
   int control_step = ep_.step * control_steps_per_env_step_;

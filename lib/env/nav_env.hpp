@@ -1,4 +1,4 @@
-// The navigation task of SPEC §5 as a reset/step environment: 26-float observation, sparse
+// The navigation task of docs/model.md §5 as a reset/step environment: 26-float observation, sparse
 // reward, collision/arrival/time-out rules, the training goal sampler, and per-step accounting
 // of time in air and under water. One env step holds the action for task.step_duration (one
 // 5 Hz scan, 0.2 s): Lee at 1/control_dt, physics at 1/physics_dt.
@@ -56,9 +56,9 @@ class NavEnv {
   // (first target in water on even episodes, in air on odd ones, then alternating).
   void reset_training(std::uint64_t seed, std::uint64_t episode_index);
 
-  // Agent step: action in [-1,1]^3 through the velocity-command bridge (SPEC §4).
+  // Agent step: action in [-1,1]^3 through the velocity-command bridge (docs/model.md §4).
   StepResult step(const Eigen::Vector3d& action);
-  // Lee baseline step: position reference at the target, yaw 0 (SPEC §4); with
+  // Lee baseline step: position reference at the target, yaw 0 (docs/model.md §4); with
   // lee.reference_speed > 0, a constant-speed straight trajectory from the start instead.
   StepResult step_lee_baseline();
 
@@ -69,7 +69,7 @@ class NavEnv {
   const ExperimentConfig& config() const { return cfg_; }
   Simulator& simulator() { return *sim_; }
 
-  // Goal sampler (SPEC §5), exposed for tests: draws a target for the given medium.
+  // Goal sampler (docs/model.md §5), exposed for tests: draws a target for the given medium.
   Vector3 sample_goal(bool water, const Vector3& previous, Rng& rng) const;
 
  private:

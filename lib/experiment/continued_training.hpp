@@ -11,7 +11,7 @@
 //   eval.noise_sigma), is stored (arrivals agent.arrival_repeats times), and makes one update
 //   per step once the buffer holds more than the warmup.
 // Not modelled: their episodes go on after an arrival (back to the start, same target) until
-// a collision or 500 steps; ours end at the arrival, as every Table II trial (SPEC §5).
+// a collision or 500 steps; ours end at the arrival, as every Table II trial (docs/model.md §5).
 #pragma once
 #include <cstdint>
 #include <memory>

@@ -1,4 +1,4 @@
-// Table II protocol (SPEC §5): N trials from a fixed start to a fixed target; trial i gets seed
+// Table II protocol (docs/model.md §5): N trials from a fixed start to a fixed target; trial i gets seed
 // S + i and ends at arrival, collision or max_steps. Results and per-step trajectories go to
 // an HDF5 file (schema in docs/hdf5_schema.md).
 #pragma once
@@ -22,7 +22,7 @@ struct LearnerState {
   std::int64_t updates = 0;  // network updates made during this evaluation so far
 };
 
-// What the caller's policy is, for the file's `policy` attribute: deterministic (SPEC §5),
+// What the caller's policy is, for the file's `policy` attribute: deterministic (docs/model.md §5),
 // explore (eval.explore) or continued_training (eval.continue_training).
 enum class PolicyKind { deterministic, explore, continued_training };
 const char* policy_kind_name(PolicyKind k);

@@ -37,7 +37,7 @@ void fields(V& v, const EvalRow& r) {
   v("updates", r.updates, "", "network updates made during this evaluation so far (eval.continue_training)");
 }
 
-// The range scan is the first 20 observation entries (SPEC §3).
+// The range scan is the first 20 observation entries (docs/model.md §3).
 constexpr int kTrajectoryRanges = 20;
 
 // /trajectory of `huauv eval`: the reset state and every env step of every trial.

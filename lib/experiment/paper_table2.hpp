@@ -1,4 +1,4 @@
-// The paper's Table II (SPEC §7), as data: one row per (env, test direction, method), in the
+// The paper's Table II (docs/model.md §7), as data: one row per (env, test direction, method), in the
 // paper's row order. `huauv report` prints these beside the reproduction.
 #pragma once
 

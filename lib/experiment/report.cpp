@@ -1,5 +1,5 @@
 // `huauv report RUN_DIR`: Table II from the eval HDF5 files of a run directory, beside the
-// paper's values (SPEC §7), plus a provenance block. Files: RUN_DIR/eval/*.h5 (any name; each
+// paper's values (docs/model.md §7), plus a provenance block. Files: RUN_DIR/eval/*.h5 (any name; each
 // file is one replicate of its (env, direction, method) row), RUN_DIR/train/*/train.h5.
 // Reading: report_read.cpp; aggregating and formatting: report_table.cpp; here the provenance
 // and the files.

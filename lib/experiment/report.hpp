@@ -26,7 +26,7 @@ struct EvalFiles {
   std::vector<std::string> files;  // every RUN_DIR/eval/*.h5, sorted
   std::map<RowKey, std::vector<Replicate>> rows;
   std::map<std::string, std::string> configs;                 // file name -> resolved config
-  std::vector<std::pair<std::string, std::string>> non_spec;  // (file, policy) outside SPEC §5
+  std::vector<std::pair<std::string, std::string>> non_spec;  // (file, policy) outside docs/model.md §5
 };
 
 // Reads RUN_DIR/eval/*.h5; files that are not huauv evals of env1/env2 are skipped.

@@ -65,9 +65,9 @@ void write_header(std::ostringstream& md, const EvalFiles& e) {
   md << "# Table II reproduction\n\n";
   md << "Mean ± std over the trials of each evaluation (failed trials included), success in %. "
         "With several training seeds, each cell is the mean over seeds ± the 95 % confidence "
-        "interval of that mean (Student t), and `seeds` gives their number. Paper values: SPEC §7.\n\n";
+        "interval of that mean (Student t), and `seeds` gives their number. Paper values: docs/model.md §7.\n\n";
   if (!non_spec.empty()) {
-    md << "**Not the SPEC §5 protocol:** " << non_spec.size()
+    md << "**Not the docs/model.md §5 protocol:** " << non_spec.size()
        << " evaluation file(s) did not act deterministically with the trained networks:";
     if (non_spec.size() <= 4) {
       for (std::size_t i = 0; i < non_spec.size(); ++i)

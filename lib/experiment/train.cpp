@@ -112,7 +112,7 @@ class ProgressMeter {
   std::deque<double> recent_;
 };
 
-// One episode of the SPEC §5 protocol: act, step, log the step, store the transition and
+// One episode of the docs/model.md §5 protocol: act, step, log the step, store the transition and
 // update (training episodes only). Returns the episode's record without the wall time.
 EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEnv& env, rl::Agent& agent,
                           const std::optional<YMirror>& mirror, TrainLoopState& loop, TrainLog& log) {

@@ -1,4 +1,4 @@
-// The SPEC §5 training protocol for DDPG, SAC and TD3: start pose, goal sampler, arrival ->
+// The docs/model.md §5 training protocol for DDPG, SAC and TD3: start pose, goal sampler, arrival ->
 // new target, collision or max_steps -> episode end, every eval_every-th episode a
 // deterministic evaluation episode (no noise, no updates, not stored).
 //

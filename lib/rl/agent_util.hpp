@@ -23,7 +23,7 @@ enum class LossKind { mse, huber };
 
 // critic_loss left unset: default_critic_loss(m), Huber for DDPG (the authors' code), MSE for SAC and TD3.
 LossKind resolve_critic_loss(const AgentParams& p, Method m);
-// tau left unset: default_tau(m), DDPG 0.001 (Lillicrap 2015), SAC/TD3 0.01 (SPEC §6).
+// tau left unset: default_tau(m), DDPG 0.001 (Lillicrap 2015), SAC/TD3 0.01 (docs/model.md §6).
 double resolve_tau(const AgentParams& p, Method m);
 // Rejects params the agents cannot run with (std::invalid_argument).
 void validate_params(const AgentParams& p, int obs_dim, int act_dim);

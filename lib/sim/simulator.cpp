@@ -1,4 +1,4 @@
-// HUAUV simulator on ODE (SPEC §1-§3). See simulator.hpp for the interface.
+// HUAUV simulator on ODE (docs/model.md §1-§3). See simulator.hpp for the interface.
 //
 // step() is a short sequence of named stages, in the spirit of MuJoCo's mj_step:
 //   1. advance_disturbances: wind / current OU processes advance when a new `period` begins
@@ -227,7 +227,7 @@ Simulator::Simulator(const Scenario& scenario, const SimParams& sim, const Vehic
   dWorldSetStepIslandsProcessingMaxThreadCount(I.world, 1);
   dWorldSetAutoDisableFlag(I.world, 0);
 
-  // Static geometry (SPEC §1).
+  // Static geometry (docs/model.md §1).
   I.space = dSimpleSpaceCreate(nullptr);
   dSpaceSetCleanup(I.space, 1);
   const double hw = scenario_.tank_half_width, th = scenario_.wall_thickness;
@@ -274,7 +274,7 @@ Simulator::Simulator(const Scenario& scenario, const SimParams& sim, const Vehic
   dGeomSetBody(I.box, I.body);
   I.bounding_radius = 0.5 * std::sqrt(cb[0] * cb[0] + cb[1] * cb[1] + cb[2] * cb[2]);
 
-  // Range beams (SPEC §3): cached ray geoms in no space, tested against the statics only.
+  // Range beams (docs/model.md §3): cached ray geoms in no space, tested against the statics only.
   I.beams = sensor_.beams;
   for (int i = 0; i < I.beams; ++i) {
     const double deg = I.beams == 1 ? sensor_.fov_min_deg
@@ -422,7 +422,7 @@ Simulator::Frame Simulator::read_body() const {
   return f;
 }
 
-// Everything the medium does this step (SPEC §2): which fluid each rotor turns in, and the
+// Everything the medium does this step (docs/model.md §2): which fluid each rotor turns in, and the
 // medium model's wrench on the body.
 void Simulator::medium_stage(const Frame& f) {
   Impl& I = *impl_;

@@ -1,4 +1,4 @@
-// HUAUV rigid-body simulator on ODE (SPEC §1-§3). `Simulator` owns one ODE world with the tank,
+// HUAUV rigid-body simulator on ODE (docs/model.md §1-§3). `Simulator` owns one ODE world with the tank,
 // floor and risers of a Scenario, one vehicle body and a medium model (lib/sim/medium/,
 // docs/medium.md). Parameters are immutable after construction; `VehicleState` is the mutable
 // data, readable at any time, and `SimSnapshot` all of it, for snapshot() / restore().
@@ -32,7 +32,7 @@ struct VehicleState {
   Vector3 linear_velocity = Vector3::Zero();        // world frame
   Vector3 angular_velocity = Vector3::Zero();       // body frame
   Vector4 rotor_speed = Vector4::Zero();            // actual (lagged) rotor speeds, rad/s
-  double submerged_fraction = 0.0;                  // 0 (air) .. 1 (fully under water), SPEC §2
+  double submerged_fraction = 0.0;                  // 0 (air) .. 1 (fully under water), docs/model.md §2
   double surface = 0.0;  // free-surface height at the body's (x, y), world z (0 without waves)
   Eigen::Vector2d wind = Eigen::Vector2d::Zero();   // current OU wind sample, world x-y, m/s
   Vector3 current = Vector3::Zero();                // water current, world, m/s
@@ -91,11 +91,11 @@ class Simulator {
   // True when the vehicle's collision box touched a wall, the floor or a riser during any
   // physics step since the last reset.
   bool contact() const { return contact_; }
-  // The 20-beam range scan at the current pose (SPEC §3).
+  // The 20-beam range scan at the current pose (docs/model.md §3).
   RangeScan range_scan();
   const MediumWrench& last_medium_wrench() const { return wrench_; }
 
-  // Submerged volume of SPEC §2 for body-origin height z above a flat surface.
+  // Submerged volume of docs/model.md §2 for body-origin height z above a flat surface.
   static double submerged_volume(double z, const MediumParams& medium);
   const MediumModel& medium_model() const { return *medium_model_; }
   double hover_rotor_speed() const;

@@ -62,7 +62,7 @@ class MediumModel {
   virtual MediumWrench wrench(const BodyState& body, MediumState& state) const = 0;
 };
 
-// SPEC §2 ramp: V_s / V for a body origin `height` above the surface, over the box height h.
+// docs/model.md §2 ramp: V_s / V for a body origin `height` above the surface, over the box height h.
 inline double submerged_fraction_ramp(double height, double h) {
   if (height >= 0.0) return 0.0;
   if (!(h > 0.0) || height <= -0.5 * h) return 1.0;
