@@ -1,16 +1,26 @@
 #!/usr/bin/env bash
-# Quickstart: installs packages, builds, and runs the main job on the embedded configs:
+# Quickstart: installs packages, builds, and runs the main job:
 #   1. the Lee baseline (embedded `default`: env 1, air -> water, 0.25 m/s trajectory), 100 Table II trials;
-#   2. a quick DDPG training (embedded `quick`, 30 episodes) and its 20-trial evaluation.
-# Outputs go to out/quickstart/.
+#   2. a short DDPG training with the `results` preset (configs/experiments/table2/ddpg_env1.yaml,
+#      100 episodes, seed 0, about 3 minutes on 2 cores) and its evaluation on both env-1 Table II
+#      tests, 20 trials each. Measured on the development machine: air -> water 20/20 and
+#      water -> air 0/20 for seed 0 (seed 1: 0/20 and 10/20; seed 2: 0/20 and 20/20 at episode
+#      100): after 100 episodes an agent has learned one of the two routes, which one depends on
+#      the seed; the full 1000-episode training learns both (docs/findings.md).
+# Outputs go to out/quickstart/. QUICKSTART_SEED=N picks another training seed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install_deps.sh
 ./scripts/build.sh
 OUT=out/quickstart
+SEED="${QUICKSTART_SEED:-0}"
+CFG=configs/experiments/table2/ddpg_env1.yaml
 mkdir -p "$OUT"
-rm -rf "$OUT/quick_train"
+rm -rf "$OUT/ddpg_train"
 build/apps/huauv eval default --trials 100 --out "$OUT/lee_default.h5"
-build/apps/huauv train quick --out "$OUT/quick_train"
-build/apps/huauv eval quick --checkpoint "$OUT/quick_train/checkpoint.bin" --out "$OUT/quick_eval.h5"
+build/apps/huauv train "$CFG" --episodes 100 --seed "$SEED" --out "$OUT/ddpg_train"
+for t in air_water water_air; do
+  build/apps/huauv eval "$CFG" --test "$t" --checkpoint "$OUT/ddpg_train/checkpoint.bin" --trials 20 --seed 1000 \
+    --out "$OUT/ddpg_eval_$t.h5"
+done
 echo "quickstart: results in $OUT (see docs/hdf5_schema.md; scripts/read_h5_example.py prints them)"
