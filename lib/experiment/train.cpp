@@ -197,6 +197,10 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, 1));
   const std::optional<YMirror> mirror = cfg.agent.mirror_augmentation ? std::optional<YMirror>(cfg) : std::nullopt;
   TrainLoopState loop;
+  // Before anything in DIR is read or written, and released after train.h5 is closed (declared
+  // first, destroyed last). --resume into a missing DIR creates nothing: it fails just below.
+  std::optional<RunLock> lock;
+  if (!opt.resume || fs::is_directory(paths.dir)) lock.emplace(paths);
   std::optional<TrainLog> log;
   if (opt.resume) {
     if (!fs::exists(paths.checkpoint))

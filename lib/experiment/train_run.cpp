@@ -1,5 +1,12 @@
 #include "experiment/train_run.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 
@@ -17,7 +24,69 @@ RunPaths::RunPaths(const std::string& out)
       h5(dir / "train.h5"),
       snapshot(dir / "train.snapshot.h5"),  // consistent copy at each checkpoint
       config_copy(dir / "config.yaml"),
+      lock(dir / ".lock"),
       checkpoint(checkpoint_path(out)) {}
+
+namespace {
+
+// "host H pid P started YYYY-MM-DDTHH:MM:SSZ": what a refused second process reports.
+std::string holder_line() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "?");
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  ::gmtime_r(&now, &utc);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return std::string("host ") + host + " pid " + std::to_string(::getpid()) + " started " + when + "\n";
+}
+
+std::string read_all(int fd) {
+  std::string s;
+  char buf[512];
+  ssize_t n;
+  off_t at = 0;
+  while ((n = ::pread(fd, buf, sizeof buf, at)) > 0) {
+    s.append(buf, static_cast<std::size_t>(n));
+    at += n;
+  }
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\0')) s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+RunLock::RunLock(const RunPaths& p) {
+  fs::create_directories(p.dir);
+  // No O_TRUNC: a refused process must not touch the holder's line. O_CLOEXEC: a child
+  // process must not inherit (and so prolong) the lock.
+  fd_ = ::open(p.lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot open lock file " + p.lock.string() + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder = err == EWOULDBLOCK ? read_all(fd_) : std::string();
+    ::close(fd_);
+    fd_ = -1;
+    if (err != EWOULDBLOCK)
+      throw std::runtime_error("cannot lock " + p.lock.string() + ": " + std::strerror(err));
+    if (holder.empty()) holder = "holder not recorded yet";
+    throw RunBusyError(p.out_dir + " is in use by another training (" + holder + ", lock " + p.lock.string() +
+                       "); wait for it to end or stop it, then --resume");
+  }
+  // The line is advisory (the flock is the lock): a full disk here fails the run later, at
+  // the write that matters, with that file's name.
+  const std::string line = holder_line();
+  if (::ftruncate(fd_, 0) == 0) {
+    [[maybe_unused]] const ssize_t n = ::pwrite(fd_, line.data(), line.size(), 0);
+  }
+}
+
+RunLock::~RunLock() {
+  if (fd_ < 0) return;
+  // Empty while idle, so a finished run's files read the same after a no-op --resume.
+  [[maybe_unused]] const int rc = ::ftruncate(fd_, 0);
+  ::close(fd_);
+}
 
 TrainLog::TrainLog(const RunPaths& p, const ExperimentConfig& cfg) {
   file_.emplace(io::H5Output::open_append(p.h5.string()));

@@ -4,6 +4,7 @@
 #pragma once
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "config/params.hpp"
@@ -17,8 +18,29 @@ namespace huauv {
 struct RunPaths {
   explicit RunPaths(const std::string& out_dir);
   std::string out_dir;
-  std::filesystem::path dir, h5, snapshot, config_copy;
+  std::filesystem::path dir, h5, snapshot, config_copy, lock;
   std::string checkpoint;
+};
+
+// One run, one writer: an exclusive flock(2) on DIR/.lock, held for the run's lifetime. The
+// kernel drops it when the process ends however it ends (SIGKILL included), so a killed job
+// leaves no lock behind, only its holder line, which the next holder overwrites. The file is
+// never deleted: unlinking a lock file lets two processes lock two different inodes.
+// Acquiring creates DIR; a busy DIR throws RunBusyError naming the holder, having written nothing.
+class RunLock {
+ public:
+  explicit RunLock(const RunPaths& p);
+  ~RunLock();  // empties the holder line, then closes (releasing the lock)
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// Another process holds the run directory (exit 1 in the CLI: a runtime condition, not bad input).
+struct RunBusyError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // DIR/train.h5, open for appending for the whole run.
