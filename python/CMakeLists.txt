@@ -2,7 +2,7 @@
 # huauv._core plus the pure-Python files of python/huauv/. Use it with PYTHONPATH=build/python.
 set(HUAUV_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/huauv)
 
-pybind11_add_module(huauv_python_core MODULE src/module.cpp src/config_adapter.cpp src/vec_env.cpp)
+pybind11_add_module(huauv_python_core MODULE src/module.cpp src/config_adapter.cpp src/vec_env.cpp src/rl.cpp)
 set_target_properties(huauv_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${HUAUV_PYTHON_DIR})
 target_link_libraries(huauv_python_core PRIVATE huauv_experiment Threads::Threads)
 

@@ -48,6 +48,14 @@ void validate_params(const AgentParams& p, int obs_dim, int act_dim) {
   if (p.target_noise < 0 || p.target_noise_clip < 0) bad("target noise and clip must be >= 0");
 }
 
+void check_batch(const ReplayBatch& b, int obs_dim, int act_dim, int n) {
+  if (b.size() != n || b.done.size() != n || b.s.rows() != obs_dim || b.s.cols() != n || b.a.rows() != act_dim ||
+      b.a.cols() != n || b.s2.rows() != obs_dim || b.s2.cols() != n)
+    throw std::invalid_argument("update_on: the batch must hold batch_size = " + std::to_string(n) +
+                                " transitions of obs dim " + std::to_string(obs_dim) + " and act dim " +
+                                std::to_string(act_dim));
+}
+
 std::size_t begin_checkpoint(ByteWriter& w, Method m) {
   w.put_bytes(kMagic, sizeof(kMagic));
   w.put<std::uint32_t>(kCheckpointVersion);

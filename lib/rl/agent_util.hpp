@@ -52,6 +52,9 @@ T critic_loss_grad(const T* q, const T* y, int n, LossKind kind, T* dq) {
   return loss * inv_n;
 }
 
+// std::invalid_argument unless the batch holds n transitions of these dims (update_on).
+void check_batch(const ReplayBatch& b, int obs_dim, int act_dim, int n);
+
 // Writes the critic input [s; a] (obs+act rows) for n columns.
 template <class T, class S>
 void write_state_action(T* dst, const S* s, int obs_dim, const S* a, int act_dim, int n) {

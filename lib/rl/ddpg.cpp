@@ -153,11 +153,18 @@ UpdateStats Ddpg::update() {
   const int n = p_.batch_size;
   // Alg. 1: sample a random minibatch of N transitions from R.
   buffer_.sample(sample_rng_, n, batch_);
-  nets_->targets(batch_.s2.data(), batch_.r.data(), batch_.done.data(), n, static_cast<float>(p_.gamma), y_.data());
+  return update_on(batch_);
+}
+
+UpdateStats Ddpg::update_on(const ReplayBatch& b) {
+  UpdateStats st;
+  const int n = p_.batch_size;
+  check_batch(b, obs_dim_, act_dim_, n);
+  nets_->targets(b.s2.data(), b.r.data(), b.done.data(), n, static_cast<float>(p_.gamma), y_.data());
   float mean_q = 0;
-  st.critic_loss = nets_->critic_loss(batch_.s.data(), batch_.a.data(), y_.data(), n, loss_, &mean_q);
+  st.critic_loss = nets_->critic_loss(b.s.data(), b.a.data(), y_.data(), n, loss_, &mean_q);
   critic_opt_.step();
-  st.actor_loss = nets_->actor_loss(batch_.s.data(), n);
+  st.actor_loss = nets_->actor_loss(b.s.data(), n);
   actor_opt_.step();
   // Alg. 1: theta' <- tau theta + (1 - tau) theta' for both targets.
   polyak_update(nets_->critic_target.params(), nets_->critic.params(), nets_->critic.num_params(), tau_);

@@ -52,6 +52,10 @@ class Ddpg final : public Agent {
   void store(const float* s, const float* a, float r, const float* s2, bool terminal) override;
   std::size_t buffer_size() const override { return static_cast<std::size_t>(buffer_.size()); }
   UpdateStats update() override;
+  // The arithmetic of update() on a given batch (batch_size transitions; std::invalid_argument
+  // otherwise): update() samples the batch and calls this, so outside checks (the PyTorch
+  // cross-check, tests/python/test_torch_crosscheck.py) run the very same step.
+  UpdateStats update_on(const ReplayBatch& batch);
   void end_episode() override { noise_.end_episode(); }
   void reset_exploration(std::uint64_t seed, double noise_sigma) override {
     noise_rng_.reseed(seed);
@@ -63,6 +67,7 @@ class Ddpg final : public Agent {
   Method method() const override { return Method::ddpg; }
 
   const DdpgLearner<float>& learner() const { return *nets_; }
+  DdpgLearner<float>& learner() { return *nets_; }
   const ExplorationNoise& noise() const { return noise_; }
   std::int64_t updates() const { return updates_; }
 

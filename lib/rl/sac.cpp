@@ -268,16 +268,22 @@ UpdateStats Sac::update() {
   buffer_.sample(sample_rng_, n, batch_);
   for (auto& e : eps2_) e = static_cast<float>(update_rng_.normal());
   for (auto& e : eps_) e = static_cast<float>(update_rng_.normal());
+  return update_on(batch_, eps_.data(), eps2_.data());
+}
+
+UpdateStats Sac::update_on(const ReplayBatch& b, const float* eps, const float* eps2) {
+  UpdateStats st;
+  const int n = p_.batch_size;
+  check_batch(b, obs_dim_, act_dim_, n);
   const float alpha = std::exp(log_alpha_[0]);
   // Critic step (Alg. 1: theta_i <- theta_i - lambda_Q grad J_Q(theta_i)).
-  nets_->targets(batch_.s2.data(), eps2_.data(), batch_.r.data(), batch_.done.data(), n, alpha,
-                 static_cast<float>(p_.gamma), y_.data());
+  nets_->targets(b.s2.data(), eps2, b.r.data(), b.done.data(), n, alpha, static_cast<float>(p_.gamma), y_.data());
   float mean_q = 0;
-  st.critic_loss = nets_->critic_loss(batch_.s.data(), batch_.a.data(), y_.data(), n, loss_, &mean_q);
+  st.critic_loss = nets_->critic_loss(b.s.data(), b.a.data(), y_.data(), n, loss_, &mean_q);
   critic_opt_.step();
   // Policy step (phi <- phi - lambda_pi grad J_pi(phi)).
   float mean_logp = 0;
-  st.actor_loss = nets_->actor_loss(batch_.s.data(), eps_.data(), n, alpha, &mean_logp);
+  st.actor_loss = nets_->actor_loss(b.s.data(), eps, n, alpha, &mean_logp);
   actor_opt_.step();
   // Temperature step (alpha <- alpha - lambda grad J(alpha)), Sec. 5; alpha_lr 0: fixed alpha
   // (the original SAC, Haarnoja et al. 2018a).

@@ -65,6 +65,10 @@ class Sac final : public Agent {
   void store(const float* s, const float* a, float r, const float* s2, bool terminal) override;
   std::size_t buffer_size() const override { return static_cast<std::size_t>(buffer_.size()); }
   UpdateStats update() override;
+  // The arithmetic of update() on a given batch (batch_size transitions; std::invalid_argument
+  // otherwise) and reparameterisation noises eps (for s) and eps2 (for s'), [act x batch_size]
+  // standard normals: update() draws them and calls this (tests/python/test_torch_crosscheck.py).
+  UpdateStats update_on(const ReplayBatch& batch, const float* eps, const float* eps2);
   void end_episode() override {}
   void reset_exploration(std::uint64_t seed, double /*noise_sigma*/) override { noise_rng_.reseed(seed); }
   void save(ByteWriter& w) const override;
@@ -74,7 +78,9 @@ class Sac final : public Agent {
   double alpha() const override;
 
   const SacLearner<float>& learner() const { return *nets_; }
+  SacLearner<float>& learner() { return *nets_; }
   float log_alpha() const { return log_alpha_[0]; }
+  void set_log_alpha(float v) { log_alpha_[0] = v; }
   std::int64_t updates() const { return updates_; }
 
  private:

@@ -168,15 +168,21 @@ UpdateStats Td3::update() {
   const double c = p_.target_noise_clip;
   for (auto& e : target_noise_)
     e = static_cast<float>(std::clamp(p_.target_noise * update_rng_.normal(), -c, c));
-  nets_->targets(batch_.s2.data(), target_noise_.data(), batch_.r.data(), batch_.done.data(), n,
-                 static_cast<float>(p_.gamma), y_.data());
+  return update_on(batch_, target_noise_.data());
+}
+
+UpdateStats Td3::update_on(const ReplayBatch& b, const float* target_noise) {
+  UpdateStats st;
+  const int n = p_.batch_size;
+  check_batch(b, obs_dim_, act_dim_, n);
+  nets_->targets(b.s2.data(), target_noise, b.r.data(), b.done.data(), n, static_cast<float>(p_.gamma), y_.data());
   float mean_q = 0;
-  st.critic_loss = nets_->critic_loss(batch_.s.data(), batch_.a.data(), y_.data(), n, loss_, &mean_q);
+  st.critic_loss = nets_->critic_loss(b.s.data(), b.a.data(), y_.data(), n, loss_, &mean_q);
   critic_opt_.step();
   ++updates_;
   // Alg. 1: "if t mod d then" update the actor and all targets.
   if (updates_ % p_.policy_delay == 0) {
-    last_actor_loss_ = nets_->actor_loss(batch_.s.data(), n);
+    last_actor_loss_ = nets_->actor_loss(b.s.data(), n);
     actor_opt_.step();
     polyak_update(nets_->q1_target.params(), nets_->q1.params(), nets_->q1.num_params(), tau_);
     polyak_update(nets_->q2_target.params(), nets_->q2.params(), nets_->q2.num_params(), tau_);

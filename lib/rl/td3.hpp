@@ -50,6 +50,10 @@ class Td3 final : public Agent {
   void store(const float* s, const float* a, float r, const float* s2, bool terminal) override;
   std::size_t buffer_size() const override { return static_cast<std::size_t>(buffer_.size()); }
   UpdateStats update() override;
+  // The arithmetic of update() on a given batch (batch_size transitions; std::invalid_argument
+  // otherwise) and target-policy smoothing noise [act x batch_size], already scaled and clipped
+  // to +-target_noise_clip: update() draws both and calls this (tests/python/test_torch_crosscheck.py).
+  UpdateStats update_on(const ReplayBatch& batch, const float* target_noise);
   void end_episode() override { noise_.end_episode(); }
   void reset_exploration(std::uint64_t seed, double noise_sigma) override {
     noise_rng_.reseed(seed);
@@ -61,6 +65,7 @@ class Td3 final : public Agent {
   Method method() const override { return Method::td3; }
 
   const Td3Learner<float>& learner() const { return *nets_; }
+  Td3Learner<float>& learner() { return *nets_; }
   const ExplorationNoise& noise() const { return noise_; }
   std::int64_t updates() const { return updates_; }
 

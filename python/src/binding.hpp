@@ -90,6 +90,8 @@ class WorkerPool {
 };
 
 void bind_vec_env(py::module_& m);
+// huauv._core.rl (python/src/rl.cpp).
+void bind_rl(py::module_& m);
 Eigen::Vector3d checked_action(const py::handle& action, const char* who);
 
 }  // namespace huauv::py_binding

@@ -279,4 +279,5 @@ PYBIND11_MODULE(_core, m) {
         py::arg("target") = py::none(), py::arg("record_trajectories") = true);
 
   bind_vec_env(m);
+  bind_rl(m);
 }
