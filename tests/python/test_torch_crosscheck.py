@@ -6,6 +6,10 @@ with global-norm clipping (clip_grad_norm_ over all of an optimiser's parameters
 order, Polyak targets and TD3's delayed policy updates. Both sides start from the same weights
 (read from the C++ agent), see the same batches and the same noise, and run 3 updates; every
 parameter must then agree to float32 rounding (RTOL relative to the tensor's largest entry).
+
+Limit: Adam's step on the scalar log_alpha is nearly lr * sign(gradient) in the first steps, so
+log_alpha checks the sign of the temperature gradient, not its size; its size reaches the
+other parameters only through alpha in the next update's losses.
 """
 import numpy as np
 import pytest
@@ -18,8 +22,11 @@ import huauv.rl  # noqa: E402
 OBS, ACT, N = 7, 3, 32
 HIDDEN = [24, 16]
 UPDATES = 3
-# float32 rounding, amplified a little by 3 Adam steps (measured: below 1e-6, docs/python.md)
+# float32 rounding, amplified a little by 3 Adam steps (measured: at most 4e-6, docs/python.md)
 RTOL = 1e-5
+# The same difference relative to the tensor's change over the updates (a sharper test where
+# the change is small, as for Polyak targets; measured: at most 1.5e-4).
+STEP_RTOL = 1e-3
 
 torch.set_num_threads(1)
 
@@ -230,11 +237,11 @@ def run_both(method, extra, seed=3):
 
 CASES = [
     ("ddpg", {}),  # Huber loss (DDPG's default)
-    ("ddpg", {"critic_loss": "mse", "grad_clip": 0.5}),
+    ("ddpg", {"critic_loss": "mse", "grad_clip": 0.05}),
     ("td3", {}),  # MSE; 3 updates = critic, critic + actor + targets, critic
-    ("td3", {"critic_loss": "huber", "grad_clip": 0.5, "target_noise": 0.4, "target_noise_clip": 0.3}),
+    ("td3", {"critic_loss": "huber", "grad_clip": 0.05, "target_noise": 0.4, "target_noise_clip": 0.3}),
     ("sac", {}),
-    ("sac", {"critic_loss": "huber", "grad_clip": 0.5}),
+    ("sac", {"critic_loss": "huber", "grad_clip": 0.05}),
 ]
 
 
@@ -242,7 +249,7 @@ CASES = [
 def test_updates_match_pytorch(method, extra):
     w0, got, want = run_both(method, extra)
     assert sorted(got) == sorted(want)
-    worst = {}
+    worst, step = {}, {}
     for key in want:
         for i, (g, r, s) in enumerate(zip(np.atleast_1d(got[key]) if key == "log_alpha" else got[key],
                                           [want[key]] if key == "log_alpha" else want[key],
@@ -252,9 +259,13 @@ def test_updates_match_pytorch(method, extra):
             assert np.max(np.abs(r - s)) > 0, f"{name} did not change"
             # ... and both sides must agree to float32 rounding
             worst[name] = rel_diff(np.asarray(g), np.asarray(r))
+            step[name] = rel_diff(np.asarray(g) - s, np.asarray(r) - s)
     print(method, extra, {k: f"{v:.1e}" for k, v in worst.items()})
+    print("  relative to the change:", {k: f"{v:.1e}" for k, v in step.items()})
     bad = {k: v for k, v in worst.items() if v > RTOL}
     assert not bad, f"{method} {extra}: relative differences above {RTOL}: {bad}"
+    bad = {k: v for k, v in step.items() if v > STEP_RTOL}
+    assert not bad, f"{method} {extra}: differences above {STEP_RTOL} of the change: {bad}"
 
 
 def test_update_checks_its_arguments():
