@@ -119,6 +119,9 @@ TEST(TrainLock, SecondTrainingIntoABusyRunIsRefusedAndWritesNothing) {
   // Past the first checkpoint, so that --resume has one to load were it not refused.
   const bool started = wait_for([&] { return fs::exists(out / "checkpoint.bin"); });
   kill(pid, SIGSTOP);
+  int stopped = 0;  // the signal is asynchronous: wait until the holder has really stopped writing
+  ASSERT_EQ(waitpid(pid, &stopped, WUNTRACED), pid);
+  ASSERT_TRUE(WIFSTOPPED(stopped));
   ASSERT_TRUE(started);
   const auto before = contents(out);
   ASSERT_TRUE(before.count(".lock")) << "the holder took no lock";
