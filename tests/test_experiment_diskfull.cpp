@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli_test_util.hpp"
+#include "train_test_util.hpp"
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/checkpoint.hpp"
@@ -24,6 +25,9 @@
 
 namespace fs = std::filesystem;
 using namespace huauv;
+using huauv::test::agent_bytes;
+using huauv::test::expect_same_episodes;
+using huauv::test::train_opts;
 using huauv::test::run_huauv;
 
 namespace {
@@ -111,33 +115,6 @@ const char* kTrainYaml =
     "task: {max_steps: 25, train_arrival_radius: 0.5, progress_reward: 10.0}\n"
     "train: {eval_every: 3, checkpoint_every: 2}\n";
 
-TrainOptions opts(const ExperimentConfig& c, const fs::path& out, int episodes, bool resume) {
-  TrainOptions o;
-  o.episodes = episodes;
-  o.seed = 17;
-  o.out_dir = out.string();
-  o.resume = resume;
-  o.config_yaml = dump_config(c);
-  return o;
-}
-
-std::vector<std::uint8_t> agent_bytes(const ExperimentConfig& c, const fs::path& out) {
-  auto a = rl::make_agent(c.method, c.agent, kObsDim, kActDim, 0);
-  load_agent_from_checkpoint(checkpoint_path(out.string()), *a);
-  ByteWriter w;
-  a->save(w);
-  return w.take();
-}
-
-void expect_same_episodes(const fs::path& a, const fs::path& b) {
-  io::H5Reader fa((a / "train.h5").string()), fb((b / "train.h5").string());
-  EXPECT_EQ(fa.rows("/episodes/return"), fb.rows("/episodes/return"));
-  for (const auto& name : fa.datasets("/episodes")) {
-    if (name == "wall_time") continue;  // the only non-reproducible column
-    EXPECT_EQ(fa.read_f64("/episodes/" + name), fb.read_f64("/episodes/" + name)) << name;
-  }
-}
-
 fs::path write_yaml(const fs::path& dir) {
   const fs::path p = dir / "tiny.yaml";
   std::ofstream(p) << kTrainYaml;
@@ -167,14 +144,14 @@ TEST(DiskFull, TrainingResumesFromTheLastGoodCheckpoint) {
   const ExperimentConfig c = parse_config(kTrainYaml, "tiny.yaml");
   std::atomic<bool> no_stop{false};
   const fs::path straight = scratch("straight") / "run";
-  run_training(c, opts(c, straight, 8, false), no_stop);
+  run_training(c, train_opts(c, straight, 8, false), no_stop);
 
   const fs::path d = scratch("train");
   Tmpfs m(d, "1m");
   REQUIRE_TMPFS(m);
   const fs::path run = d / "run", ballast = d / "ballast";
   try {
-    run_training(c, opts(c, run, 8, false), no_stop, [&](const TrainProgress& p) {
+    run_training(c, train_opts(c, run, 8, false), no_stop, [&](const TrainProgress& p) {
       if (p.episode == 3) fill(ballast);
     });
     ADD_FAILURE() << "training on a full disk did not fail";

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "train_test_util.hpp"
 #include "config/config.hpp"
 #include "experiment/checkpoint.hpp"
 #include "experiment/train.hpp"
@@ -13,6 +14,9 @@
 
 namespace fs = std::filesystem;
 using namespace huauv;
+using huauv::test::agent_bytes;
+using huauv::test::expect_same_episodes;
+using huauv::test::train_opts;
 
 namespace {
 // Tiny networks and short episodes: the test exercises the bookkeeping, not the learning.
@@ -28,30 +32,6 @@ fs::path dir(const std::string& name) {
   fs::remove_all(d);
   return d;
 }
-TrainOptions opts(const ExperimentConfig& c, const fs::path& out, int episodes, bool resume) {
-  TrainOptions o;
-  o.episodes = episodes;
-  o.seed = 17;
-  o.out_dir = out.string();
-  o.resume = resume;
-  o.config_yaml = dump_config(c);
-  return o;
-}
-std::vector<std::uint8_t> agent_bytes(const ExperimentConfig& c, const fs::path& out) {
-  auto a = rl::make_agent(c.method, c.agent, 26, 3, 0);
-  load_agent_from_checkpoint(checkpoint_path(out.string()), *a);
-  ByteWriter w;
-  a->save(w);
-  return w.take();
-}
-void expect_same_episodes(const fs::path& a, const fs::path& b) {
-  io::H5Reader fa((a / "train.h5").string()), fb((b / "train.h5").string());
-  for (const auto& name : fa.datasets("/episodes")) {
-    if (name == "wall_time") continue;  // the only non-reproducible column
-    EXPECT_EQ(fa.read_f64("/episodes/" + name), fb.read_f64("/episodes/" + name)) << name;
-  }
-  EXPECT_EQ(fa.rows("/episodes/return"), fb.rows("/episodes/return"));
-}
 }  // namespace
 
 class Resume : public ::testing::TestWithParam<std::string> {};
@@ -60,13 +40,13 @@ TEST_P(Resume, StopAndResumeEqualsStraightRun) {
   const ExperimentConfig c = parse_config(yaml(GetParam()), "t.yaml");
   const fs::path straight = dir(GetParam() + "_straight"), split = dir(GetParam() + "_split");
   std::atomic<bool> no_stop{false};
-  const TrainResult r = run_training(c, opts(c, straight, 8, false), no_stop);
+  const TrainResult r = run_training(c, train_opts(c, straight, 8, false), no_stop);
   EXPECT_EQ(r.episodes_done, 8);
   EXPECT_FALSE(r.interrupted);
 
   // Same run, stopped (as SIGINT would) after episode 3, then resumed up to 8.
   std::atomic<bool> stop{false};
-  const TrainResult r1 = run_training(c, opts(c, split, 8, false), stop, [&](const TrainProgress& p) {
+  const TrainResult r1 = run_training(c, train_opts(c, split, 8, false), stop, [&](const TrainProgress& p) {
     if (p.episode == 3) stop = true;
   });
   EXPECT_TRUE(r1.interrupted);
@@ -76,8 +56,8 @@ TEST_P(Resume, StopAndResumeEqualsStraightRun) {
     EXPECT_EQ(f.rows("/episodes/return"), 3);
     EXPECT_EQ(f.get_attr_int("/", "complete"), 0);
   }
-  EXPECT_THROW(run_training(c, opts(c, split, 8, false), no_stop), std::runtime_error);  // refuses to overwrite
-  const TrainResult r2 = run_training(c, opts(c, split, 8, true), no_stop);
+  EXPECT_THROW(run_training(c, train_opts(c, split, 8, false), no_stop), std::runtime_error);  // refuses to overwrite
+  const TrainResult r2 = run_training(c, train_opts(c, split, 8, true), no_stop);
   EXPECT_EQ(r2.episodes_done, 8);
   EXPECT_EQ(agent_bytes(c, straight), agent_bytes(c, split));
   expect_same_episodes(straight, split);
@@ -91,16 +71,16 @@ TEST_P(Resume, CrashAfterACheckpointIsRepairedByResume) {
   const ExperimentConfig c = parse_config(yaml(GetParam()), "t.yaml");
   const fs::path straight = dir(GetParam() + "_s2"), crashed = dir(GetParam() + "_crash");
   std::atomic<bool> no_stop{false};
-  run_training(c, opts(c, straight, 7, false), no_stop);
+  run_training(c, train_opts(c, straight, 7, false), no_stop);
   // Run to the end, but keep the checkpoint written at episode 4: the state a kill -9 during
   // episode 5 or 6 would leave (train.h5 then holds rows past the checkpoint).
   const fs::path saved = crashed.string() + "_ckpt4.bin";
   fs::create_directories(saved.parent_path());
-  run_training(c, opts(c, crashed, 7, false), no_stop, [&](const TrainProgress& p) {
+  run_training(c, train_opts(c, crashed, 7, false), no_stop, [&](const TrainProgress& p) {
     if (p.episode == 5) fs::copy_file(checkpoint_path(crashed.string()), saved, fs::copy_options::overwrite_existing);
   });
   fs::copy_file(saved, checkpoint_path(crashed.string()), fs::copy_options::overwrite_existing);
-  run_training(c, opts(c, crashed, 7, true), no_stop);
+  run_training(c, train_opts(c, crashed, 7, true), no_stop);
   EXPECT_EQ(agent_bytes(c, straight), agent_bytes(c, crashed));
   expect_same_episodes(straight, crashed);
 }
@@ -113,17 +93,17 @@ TEST(ResumeErrors, ConfigChangeMissingAndCorruptCheckpoints) {
   std::atomic<bool> no_stop{false};
   // Resume with nothing there.
   try {
-    run_training(c, opts(c, out, 2, true), no_stop);
+    run_training(c, train_opts(c, out, 2, true), no_stop);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no checkpoint"), std::string::npos) << e.what();
   }
-  run_training(c, opts(c, out, 2, false), no_stop);
+  run_training(c, train_opts(c, out, 2, false), no_stop);
   // A different config (here the learning rate) must not be mixed into the run.
   ExperimentConfig other = c;
   other.agent.actor_lr = 5e-4;
   try {
-    run_training(other, opts(other, out, 4, true), no_stop);
+    run_training(other, train_opts(other, out, 4, true), no_stop);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("different config"), std::string::npos) << e.what();
@@ -209,13 +189,13 @@ TEST(ResumeErrors, DamagedLogFallsBackToTheCheckpointSnapshot) {
   const ExperimentConfig c = parse_config(yaml("ddpg"), "t.yaml");
   const fs::path straight = dir("snap_straight"), damaged = dir("snap_damaged");
   std::atomic<bool> no_stop{false}, stop{false};
-  run_training(c, opts(c, straight, 5, false), no_stop);
-  run_training(c, opts(c, damaged, 5, false), stop, [&](const TrainProgress& p) {
+  run_training(c, train_opts(c, straight, 5, false), no_stop);
+  run_training(c, train_opts(c, damaged, 5, false), stop, [&](const TrainProgress& p) {
     if (p.episode == 2) stop = true;
   });
   // Overwrite train.h5 with garbage, as a kill in the middle of a flush could leave it.
   { std::ofstream(damaged / "train.h5", std::ios::trunc) << "not an HDF5 file"; }
-  run_training(c, opts(c, damaged, 5, true), no_stop);
+  run_training(c, train_opts(c, damaged, 5, true), no_stop);
   expect_same_episodes(straight, damaged);
   EXPECT_EQ(agent_bytes(c, straight), agent_bytes(c, damaged));
 }

@@ -1,0 +1,48 @@
+// Shared by the training tests (test_train_resume, test_experiment_diskfull): train options for a
+// run directory, a checkpoint's agent as bytes, and the check that two runs logged the same episodes.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "config/config.hpp"
+#include "env/nav_env.hpp"
+#include "experiment/checkpoint.hpp"
+#include "experiment/train.hpp"
+#include "io/h5_output.hpp"
+#include "rl/agent.hpp"
+#include "rl/serialize.hpp"
+
+namespace huauv::test {
+
+inline TrainOptions train_opts(const ExperimentConfig& c, const std::filesystem::path& out, int episodes, bool resume) {
+  TrainOptions o;
+  o.episodes = episodes;
+  o.seed = 17;
+  o.out_dir = out.string();
+  o.resume = resume;
+  o.config_yaml = dump_config(c);
+  return o;
+}
+
+// The agent of OUT's checkpoint, saved again: equal bytes mean equal networks, optimisers, buffer, RNGs.
+inline std::vector<std::uint8_t> agent_bytes(const ExperimentConfig& c, const std::filesystem::path& out) {
+  auto a = rl::make_agent(c.method, c.agent, kObsDim, kActDim, 0);
+  load_agent_from_checkpoint(checkpoint_path(out.string()), *a);
+  ByteWriter w;
+  a->save(w);
+  return w.take();
+}
+
+inline void expect_same_episodes(const std::filesystem::path& a, const std::filesystem::path& b) {
+  io::H5Reader fa((a / "train.h5").string()), fb((b / "train.h5").string());
+  for (const auto& name : fa.datasets("/episodes")) {
+    if (name == "wall_time") continue;  // the only non-reproducible column
+    EXPECT_EQ(fa.read_f64("/episodes/" + name), fb.read_f64("/episodes/" + name)) << name;
+  }
+  EXPECT_EQ(fa.rows("/episodes/return"), fb.rows("/episodes/return"));
+}
+
+}  // namespace huauv::test
