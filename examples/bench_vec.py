@@ -4,8 +4,11 @@ NavEnv, one thread, uniformly random actions, test protocol, reset on episode en
 
   PYTHONPATH=build/python /usr/bin/python3 examples/bench_vec.py [--config quick] [--seconds 3]
 
-With threads=1 the difference from the C++ loop is the Python overhead (the NumPy batch in and
-out, argument checks, one Python call per batch); with more threads it is the speed-up."""
+With threads=1 the Python overhead (the NumPy batch in and out, argument checks, one Python call
+per batch) is given twice: as the wall-clock ratio to the C++ loop (also counts that N envs touch
+N times the memory of the C++ loop's one, and drifts on a busy machine), and as the binding's share
+of the calling thread's CPU time (VecNavEnv.kernel_time; robust to load). With more threads the
+ratio is the speed-up."""
 import argparse
 import json
 import os
@@ -26,17 +29,25 @@ def cpp_env_steps_per_s(bin_, config, seconds):
 
 
 def vec_steps_per_s(n, threads, config, seconds):
+    """Steps/s (wall), and the binding's share of the calling thread's CPU time: 1 - (CPU time in
+    the C++ stepping) / (CPU time of the whole loop). Thread CPU time is not inflated when other
+    processes share the cores, so the share holds on a busy machine; it is only meaningful for
+    threads=1 (the calling thread then does all the stepping)."""
     vec = huauv.VecNavEnv(n, config, seed=0, threads=threads, mode="test")
     rng = np.random.default_rng(0)
+    batches = [rng.uniform(-1, 1, (n, 3)) for _ in range(64)]  # drawn before, not timed
     vec.reset()
-    for _ in range(5):  # warm-up
-        vec.step(rng.uniform(-1, 1, (n, 3)))
-    steps, t0 = 0, time.perf_counter()
+    for a in batches[:5]:  # warm-up
+        vec.step(a)
+    k0 = vec.kernel_time
+    steps, t0, c0 = 0, time.perf_counter(), time.thread_time()
     while time.perf_counter() - t0 < seconds:
-        for _ in range(10):
-            vec.step(rng.uniform(-1, 1, (n, 3)))
+        for a in batches[:10] if steps % 640 == 0 else batches[10:20]:
+            vec.step(a)
         steps += 10 * n
-    return steps / (time.perf_counter() - t0)
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+    kernel_cpu = vec.kernel_time["thread_cpu_s"] - k0["thread_cpu_s"]
+    return steps / wall, 1.0 - kernel_cpu / cpu
 
 
 def main():
@@ -47,14 +58,13 @@ def main():
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     args = ap.parse_args()
     # The C++ loop is measured next to each VecNavEnv run (a busy machine drifts).
-    print(f"{'N':>4} {'threads':>7} {'steps/s':>10} {'C++ loop':>10} {'vs C++':>8}")
+    print(f"{'N':>4} {'threads':>7} {'steps/s':>10} {'C++ loop':>10} {'vs C++':>8} {'binding share of CPU':>21}")
     for n in (1, 8, 64):
         for t in sorted({1, min(n, args.threads)}):
             cpp = cpp_env_steps_per_s(args.bin, args.config, args.seconds)
-            sps = vec_steps_per_s(n, t, args.config, args.seconds)
+            sps, share = vec_steps_per_s(n, t, args.config, args.seconds)
             print(f"{n:>4} {t:>7} {sps:>10.0f} {cpp:>10.0f} {sps / cpp:>7.2f}x" +
-                  (f"   (Python overhead {100 * (1 - sps / cpp):+.1f} %)" if t == 1 else ""))
-
+                  (f" {100 * share:>20.1f}%" if t == 1 else ""))
 
 if __name__ == "__main__":
     main()

@@ -6,7 +6,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <time.h>
+
 #include <algorithm>
+#include <chrono>
 #include <memory>
 
 #include "binding.hpp"
@@ -71,6 +74,33 @@ void WorkerPool::run(int n, const std::function<void(int)>& fn) {
 }
 
 namespace {
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Time spent stepping inside pool runs, for the overhead measurement of examples/bench_vec.py: with
+// one thread the calling thread does all the stepping, so its CPU time in here against its CPU
+// time in the whole Python loop is the binding's share, untouched by other processes' load.
+class KernelClock {
+ public:
+  explicit KernelClock(double& wall, double& cpu)
+      : wall_(wall), cpu_(cpu), w0_(std::chrono::steady_clock::now()), c0_(thread_cpu_seconds()) {}
+  ~KernelClock() {
+    wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0_).count();
+    cpu_ += thread_cpu_seconds() - c0_;
+  }
+  KernelClock(const KernelClock&) = delete;
+  KernelClock& operator=(const KernelClock&) = delete;
+
+ private:
+  double& wall_;
+  double& cpu_;
+  std::chrono::steady_clock::time_point w0_;
+  double c0_;
+};
 
 // Per-env info columns (the state after the action, before any auto-reset).
 struct InfoArrays {
@@ -191,6 +221,7 @@ class PyVecNavEnv {
     std::fill(fo, fo + n * kObsDim, 0.0f);
     {
       py::gil_scoped_release nogil;
+      const KernelClock clock(kernel_wall_, kernel_cpu_);
       pool_->run(static_cast<int>(n), [&](int i) {
         EnvSlot& e = *envs_[i];
         const double* ai = ad + static_cast<std::size_t>(i) * kActDim;
@@ -224,8 +255,15 @@ class PyVecNavEnv {
   int threads() const { return pool_->threads(); }
   const std::string& mode() const { return mode_; }
   const ExperimentConfig& cfg() const { return loaded_.cfg; }
+  py::dict kernel_time() const {
+    py::dict d;
+    d["wall_s"] = kernel_wall_;
+    d["thread_cpu_s"] = kernel_cpu_;
+    return d;
+  }
 
  private:
+  double kernel_wall_ = 0.0, kernel_cpu_ = 0.0;  // in step()'s pool runs, cumulative
   PyConfig loaded_;
   std::vector<std::unique_ptr<EnvSlot>> envs_;
   std::unique_ptr<WorkerPool> pool_;
@@ -243,6 +281,9 @@ void bind_vec_env(py::module_& m) {
            py::arg("options") = py::none())
       .def("step", &PyVecNavEnv::step, py::arg("actions"))
       .def_property_readonly("num_envs", &PyVecNavEnv::num_envs)
+      // Cumulative time inside step()'s C++ stepping: wall seconds, and the calling thread's CPU
+      // seconds (all of the stepping when threads == 1). For overhead measurements.
+      .def_property_readonly("kernel_time", &PyVecNavEnv::kernel_time)
       .def_property_readonly("threads", &PyVecNavEnv::threads)
       .def_property_readonly("mode", &PyVecNavEnv::mode)
       .def_property_readonly("max_steps", [](const PyVecNavEnv& e) { return e.cfg().task.max_steps; })

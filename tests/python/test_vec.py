@@ -115,3 +115,20 @@ def test_step_before_reset_and_bad_args():
         huauv.VecNavEnv(0, ENV2)
     with pytest.raises(ValueError):
         huauv.VecNavEnv(2, ENV2, threads=0)
+
+
+def test_kernel_time_counts_the_stepping_only():
+    # The overhead figure of examples/bench_vec.py rests on it: nothing before the first step, and
+    # with one thread the calling thread's CPU time inside the stepping cannot exceed the wall
+    # time around it, nor the thread's CPU time over the whole loop.
+    import time
+    vec = huauv.VecNavEnv(4, SHORT, seed=0, threads=1)
+    vec.reset()
+    assert vec.kernel_time == {"wall_s": 0.0, "thread_cpu_s": 0.0}
+    c0 = time.thread_time()
+    for _ in range(50):
+        vec.step(np.zeros((4, 3)))
+    loop_cpu = time.thread_time() - c0
+    k = vec.kernel_time
+    assert 0.0 < k["thread_cpu_s"] <= k["wall_s"] + 1e-6
+    assert k["thread_cpu_s"] <= loop_cpu + 1e-6
