@@ -72,11 +72,11 @@ const EnumNames<Method> kMethods{{{"lee", Method::lee},
                                   {"sac", Method::sac},
                                   {"td3", Method::td3}}};
 
+// For messages: the shortest text that reads back to x (4.9, not 4.9000000000000004).
 std::string fmt_num(double x) {
-  std::ostringstream o;
-  o.precision(17);
-  o << x;
-  return o.str();
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
 }
 
 // Shortest text that reads back to the same double (so dumps round-trip bit-exactly).
@@ -1160,9 +1160,15 @@ ResolvedConfig resolve_config(const std::string& config, const std::vector<Confi
 }
 
 ExperimentConfig parse_config(const std::string& text, const std::string& source, const std::string& base_dir) {
+  return parse_config(text, source, base_dir, {});
+}
+
+ExperimentConfig parse_config(const std::string& text, const std::string& source, const std::string& base_dir,
+                              const std::vector<ConfigOverride>& overrides) {
   Tree t = start_tree();
   std::vector<std::filesystem::path> stack;
   compose_text(t, text, Where{source, source, base_dir, true}, stack);
+  for (const ConfigOverride& o : overrides) apply_override(t, o);
   return resolve_tree(t, source, false);
 }
 

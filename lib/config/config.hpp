@@ -46,6 +46,9 @@ ExperimentConfig load_config(const std::string& path);
 // Same, from text; `source` names it in messages, `base_dir` resolves `base:` and scenario files.
 ExperimentConfig parse_config(const std::string& yaml_text, const std::string& source,
                               const std::string& base_dir = ".");
+// parse_config, then the overrides in order, as resolve_config applies them to a file.
+ExperimentConfig parse_config(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
+                              const std::vector<ConfigOverride>& overrides);
 // A resolved config that huauv stored (the HDF5 `config` attribute, a checkpoint's identity),
 // maybe by an older binary: also reads `agent.tau: -1` and `agent.critic_loss: auto`, which
 // older binaries wrote for "the method's default", as that default.

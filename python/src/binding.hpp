@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "config/config.hpp"
 #include "config/params.hpp"
 #include "env/nav_env.hpp"
 
@@ -27,7 +28,8 @@ struct PyConfig {
 
 // The one place a Python config (path, YAML text or dict) becomes a validated ExperimentConfig,
 // as the command line's load() does; ConfigError (a ValueError in Python) on bad input.
-PyConfig load_experiment(const py::object& config);
+// `overrides` are applied after the config's own layers, as the command line's options are.
+PyConfig load_experiment(const py::object& config, const std::vector<ConfigOverride>& overrides = {});
 
 // Which reset an episode uses: the training protocol (start pose of the scenario, goal sampler,
 // arrival draws a new target) or the Table II test protocol (fixed start and target, arrival ends

@@ -16,7 +16,7 @@ bool looks_like_path(const std::string& s) {
 }
 }  // namespace
 
-PyConfig load_experiment(const py::object& config) {
+PyConfig load_experiment(const py::object& config, const std::vector<ConfigOverride>& overrides) {
   if (py::isinstance<py::dict>(config)) {
     // JSON is YAML, and json.dumps writes floats round-trip exactly; numpy scalars and arrays
     // go through tolist().
@@ -27,7 +27,7 @@ PyConfig load_experiment(const py::object& config) {
     });
     const std::string text =
         py::module_::import("json").attr("dumps")(config, py::arg("default") = plain).cast<std::string>();
-    return {parse_config(text, "<dict>"), "<dict>"};
+    return {parse_config(text, "<dict>", ".", overrides), "<dict>"};
   }
   std::string s;
   bool path = false;
@@ -36,15 +36,14 @@ PyConfig load_experiment(const py::object& config) {
     path = true;
   } else if (py::isinstance<py::str>(config)) {
     s = config.cast<std::string>();
-    if (s == "default") return {parse_config(kDefaultConfigYaml, "<default>"), "<default>"};
-    if (s == "quick") return {parse_config(kQuickConfigYaml, "<quick>"), "<quick>"};
+    if (s == "default" || s == "quick") return {resolve_config(s, overrides).cfg, "<" + s + ">"};
     path = looks_like_path(s);
   } else {
     throw py::type_error("config must be a path, a YAML string or a dict, not " +
                          std::string(py::str(py::type::of(config).attr("__name__"))));
   }
-  if (path) return {load_config(s), s};
-  return {parse_config(s, "<string>"), "<string>"};
+  if (path) return {resolve_config(s, overrides).cfg, s};
+  return {parse_config(s, "<string>", ".", overrides), "<string>"};
 }
 
 }  // namespace huauv::py_binding

@@ -169,26 +169,20 @@ class PyNavEnv {
 py::dict evaluate(const py::object& policy, const py::object& config, std::optional<int> trials,
                   std::optional<std::uint64_t> seed, const py::object& out, std::optional<std::array<double, 3>> start,
                   std::optional<std::array<double, 3>> target, bool record_trajectories) {
-  const PyConfig c = load_experiment(config);
+  // start and target are config overrides, as `huauv eval --start/--target` makes them: the
+  // config resolution checks them and names the test they are, if any.
+  std::vector<ConfigOverride> ov;
+  const auto point = [&](const char* name, const std::optional<std::array<double, 3>>& p, const char* key) {
+    if (!p) return;
+    char v[96];
+    std::snprintf(v, sizeof v, "[%.17g, %.17g, %.17g]", (*p)[0], (*p)[1], (*p)[2]);
+    ov.push_back({std::string(name) + "=" + v, key, v});
+  };
+  point("start", start, "scenario.start");
+  point("target", target, "scenario.target");
+  const PyConfig c = load_experiment(config, ov);
   ExperimentConfig checked = c.cfg;
   EvalOptions opt;
-  if (start) opt.start = Vector3((*start)[0], (*start)[1], (*start)[2]);
-  if (target) opt.target = Vector3((*target)[0], (*target)[1], (*target)[2]);
-  for (int i = 0; i < 3; ++i) {
-    if (opt.start) checked.scenario.start[i] = (*opt.start)[i];
-    if (opt.target) checked.scenario.target[i] = (*opt.target)[i];
-  }
-  if (start || target) {  // the named test these poses are, if any (as the config resolution does)
-    std::string matched;
-    for (const ScenarioTest& t : checked.scenario.tests)
-      if (t.start == checked.scenario.start && t.target == checked.scenario.target) matched = t.name;
-    checked.scenario.test = matched;
-  }
-  try {
-    validate_config(checked, c.source);
-  } catch (const ConfigError& e) {
-    throw ConfigError(std::string(e.what()) + " (from start/target)");
-  }
   opt.trials = trials.value_or(c.cfg.eval.trials);
   if (opt.trials < 1) throw py::value_error("evaluate: trials must be >= 1");
   opt.seed = seed.value_or(c.cfg.seed);

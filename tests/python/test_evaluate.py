@@ -53,7 +53,8 @@ def test_start_target_overrides_match_huauv_eval(tmp, huauv_bin):
     assert r.returncode == 0, r.stderr
     huauv.evaluate("lee", config("experiments/table2/lee_env1_water_air.yaml"), trials=1, start=[1, 1, -0.5], target=[0, 0.5, 1.5], out=py)
     assert_same_file(cli, py)
-    with pytest.raises(huauv.ConfigError, match="from start/target"):
+    # The same check and message as the command line, the override named as `start=[...]`.
+    with pytest.raises(huauv.ConfigError, match=r"start=\[50, 0, 0\]: scenario.start: \(50, 0, 0\) is outside the tank"):
         huauv.evaluate(None, config("experiments/table2/lee_env1_water_air.yaml"), trials=1, start=[50, 0, 0])
 
 
