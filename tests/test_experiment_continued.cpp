@@ -258,3 +258,33 @@ TEST(ContinuedTraining, ConfigRefusesLeeAndExploreWithIt) {
     EXPECT_NE(std::string(e.what()).find("eval.explore false"), std::string::npos) << e.what();
   }
 }
+
+// agent.mirror_augmentation holds in the continued-training test as in training: every stored
+// transition goes in twice (itself and its y-mirror image), so an exploring trial stores
+// 2 (steps + extra arrival repeats) and the buffer holds exactly what was counted.
+TEST(ContinuedTraining, MirrorAugmentationStoresEveryTransitionTwice) {
+  ExperimentConfig cfg = small_sac_config();
+  cfg.agent.mirror_augmentation = true;
+  auto trained = rl::make_agent(Method::sac, cfg.agent, kObsDim, kActDim, 5);
+  train_a_little(*trained, 100, 12);
+  std::atomic<bool> stop{false};
+  ContinuedTrainingTest ct(cfg, *trained, 78);
+  EvalOptions opt;
+  opt.trials = 3;
+  opt.seed = 600;
+  opt.record_trajectories = false;
+  ct.attach(opt);
+  std::vector<TrialResult> trials;
+  std::vector<std::int64_t> stored;
+  run_eval(cfg, "", opt, ct.policy(), stop, [&](int, const TrialResult& t) {
+    trials.push_back(t);
+    stored.push_back(ct.stored());
+  });
+  ASSERT_EQ(trials.size(), 3u);
+  for (int i = 1; i < 3; ++i) {  // trials 1 and 2 explore: every step is stored
+    const int extra = trials[i].success ? cfg.agent.arrival_repeats - 1 : 0;
+    EXPECT_EQ(stored[i] - stored[i - 1], 2 * (trials[i].steps + extra)) << "trial " << i;
+  }
+  EXPECT_EQ(ct.agent().buffer_size(), static_cast<std::size_t>(stored.back()));
+  EXPECT_EQ(stored[0] % 2, 0);  // trial 0 stores pairs too, while the buffer fills
+}

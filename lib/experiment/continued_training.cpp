@@ -21,6 +21,7 @@ ContinuedTrainingTest::ContinuedTrainingTest(const ExperimentConfig& cfg, const 
       noise_sigma_(cfg.eval.noise_sigma),
       agent_(rl::make_agent(cfg.method, restart_params(cfg, trained), kObsDim, kActDim, Rng::derive(seed, kRestartStream))) {
   agent_->load_networks_from(trained);
+  if (cfg.agent.mirror_augmentation) mirror_.emplace(cfg);
 }
 
 void ContinuedTrainingTest::attach(EvalOptions& opt) {
@@ -52,6 +53,11 @@ void ContinuedTrainingTest::on_transition(const Observation& s, const Eigen::Vec
     const float af[kActDim] = {static_cast<float>(a.x()), static_cast<float>(a.y()), static_cast<float>(a.z())};
     stored_ += rl::store_transition(*agent_, arrival_repeats_, s.data(), af, static_cast<float>(r.reward), s2.data(),
                                     r.arrived, r.collision);
+    if (mirror_) {
+      const Observation ms = mirror_->observation(s), ms2 = mirror_->observation(s2);
+      stored_ += rl::store_transition(*agent_, arrival_repeats_, ms.data(), mirror_->action(af).data(),
+                                      static_cast<float>(r.reward), ms2.data(), r.arrived, r.collision);
+    }
   }
   if (explores && agent_->update().updated) ++updates_;
 }

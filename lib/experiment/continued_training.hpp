@@ -10,13 +10,17 @@
 // - Every other episode acts as in training (SAC samples its policy, DDPG adds OU noise at
 //   eval.noise_sigma), is stored (arrivals agent.arrival_repeats times), and makes one update
 //   per step once the buffer holds more than the warmup.
+// agent.mirror_augmentation (beyond the paper) stores every stored transition's y-mirror image
+// too, as training does.
 // Not modelled: their episodes go on after an arrival (back to the start, same target) until
 // a collision or 500 steps; ours end at the arrival, as every Table II trial (docs/model.md §5).
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "config/params.hpp"
+#include "env/nav_env.hpp"
 #include "experiment/eval.hpp"
 #include "rl/agent.hpp"
 
@@ -51,6 +55,7 @@ class ContinuedTrainingTest {
   int warmup_, arrival_repeats_;
   double noise_sigma_;
   std::unique_ptr<rl::Agent> agent_;
+  std::optional<YMirror> mirror_;
   int trial_ = -1;
   std::int64_t updates_ = 0, stored_ = 0;
 };
