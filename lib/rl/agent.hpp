@@ -15,6 +15,9 @@ struct UpdateStats {
   double actor_loss = 0;   // TD3: the last delayed actor update's loss
   double alpha = 0;        // SAC temperature used in this update
   double mean_q = 0;       // mean Q1(s, a) over the batch
+  // SAC: mean log pi(a~|s) of the policy step's reparameterised actions; the temperature
+  // gradient is -(mean_log_prob + target entropy).
+  double mean_log_prob = 0;
   bool updated = false;
 };
 

@@ -296,6 +296,7 @@ UpdateStats Sac::update_on(const ReplayBatch& b, const float* eps, const float* 
   polyak_update(nets_->q2_target.params(), nets_->q2.params(), nets_->q2.num_params(), tau_);
   ++updates_;
   st.alpha = alpha;
+  st.mean_log_prob = mean_logp;
   st.mean_q = mean_q;
   st.updated = true;
   return st;

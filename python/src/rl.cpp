@@ -185,6 +185,7 @@ class PyAgent {
     d["actor_loss"] = st.actor_loss;
     d["alpha"] = st.alpha;
     d["mean_q"] = st.mean_q;
+    d["mean_log_prob"] = st.mean_log_prob;
     return d;
   }
 

@@ -7,9 +7,9 @@ order, Polyak targets and TD3's delayed policy updates. Both sides start from th
 (read from the C++ agent), see the same batches and the same noise, and run 3 updates; every
 parameter must then agree to float32 rounding (RTOL relative to the tensor's largest entry).
 
-Limit: Adam's step on the scalar log_alpha is nearly lr * sign(gradient) in the first steps, so
-log_alpha checks the sign of the temperature gradient, not its size; its size reaches the
-other parameters only through alpha in the next update's losses.
+Adam's step on the scalar log_alpha is nearly lr * sign(gradient) in the first steps, so log_alpha
+itself checks little more than the sign of the temperature gradient. The gradient is therefore
+compared directly too: -(mean log pi + target entropy), from each update's `mean_log_prob`.
 """
 import numpy as np
 import pytest
@@ -152,6 +152,7 @@ class TorchSAC:
         self.a_opt = torch.optim.Adam(self.actor.parameters(), lr=p["actor_lr"], eps=1e-8)
         self.q_opt = torch.optim.Adam(self.q_params, lr=p["critic_lr"], eps=1e-8)
         self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=p["alpha_lr"], eps=1e-8)
+        self.alpha_grads = []  # d alpha_loss / d log_alpha of each update
 
     def sample(self, s, eps):
         out = self.actor(s)
@@ -179,6 +180,7 @@ class TorchSAC:
         # Temperature step with the policy step's log pi (the authors' code), no clipping.
         alpha_loss = -(self.log_alpha * (logp.detach().mean() + self.p["target_entropy"])).sum()
         opt_step(self.alpha_opt, [self.log_alpha], alpha_loss, 0)
+        self.alpha_grads.append(float(self.log_alpha.grad))
         polyak(self.q1_t, self.q1, self.tau)
         polyak(self.q2_t, self.q2, self.tau)
 
@@ -212,6 +214,7 @@ def run_both(method, extra, seed=3):
             w0[k] = [x + rng.normal(0, 0.05, x.shape).astype(np.float32) for x in w0[k]]
     agent.set_weights(w0)
     ref = TORCH[method](agent.get_weights(), p, agent.tau, agent.critic_loss)
+    alpha_grads = []  # huauv's temperature gradients, from the update's mean log pi
     for _ in range(UPDATES):
         # Rewards spread over +-3 so the Huber loss sees both of its branches.
         b = dict(obs=rng.normal(0, 1, (N, OBS)), act=rng.uniform(-1, 1, (N, ACT)), rew=rng.normal(0, 3, N),
@@ -224,7 +227,8 @@ def run_both(method, extra, seed=3):
         if method == "sac":
             noise["eps"] = rng.normal(size=(N, ACT)).astype(np.float32)
             noise["eps_next"] = rng.normal(size=(N, ACT)).astype(np.float32)
-        agent.update(**b, **noise)
+        st = agent.update(**b, **noise)
+        alpha_grads.append(-(st["mean_log_prob"] + p["target_entropy"]))
         t = {k: torch.from_numpy(v) for k, v in {**b, **noise}.items()}
         args = [t["obs"], t["act"], t["rew"], t["next_obs"], t["done"]]
         if method == "td3":
@@ -232,7 +236,7 @@ def run_both(method, extra, seed=3):
         if method == "sac":
             args += [t["eps"], t["eps_next"]]
         ref.update(*args)
-    return w0, agent.get_weights(), ref.weights()
+    return w0, agent.get_weights(), ref.weights(), (alpha_grads, getattr(ref, "alpha_grads", None))
 
 
 CASES = [
@@ -247,7 +251,12 @@ CASES = [
 
 @pytest.mark.parametrize("method,extra", CASES, ids=[f"{m}-{i}" for i, (m, _) in enumerate(CASES)])
 def test_updates_match_pytorch(method, extra):
-    w0, got, want = run_both(method, extra)
+    w0, got, want, (g_alpha, want_alpha) = run_both(method, extra)
+    if method == "sac":  # the temperature gradient itself, not only the sign Adam's step shows
+        assert len(g_alpha) == len(want_alpha) == UPDATES
+        for i, (g, r) in enumerate(zip(g_alpha, want_alpha)):
+            assert abs(r) > 0.1, "a vanishing gradient would prove nothing"
+            assert abs(g - r) <= RTOL * abs(r), f"update {i}: temperature gradient {g} vs PyTorch {r}"
     assert sorted(got) == sorted(want)
     worst, step = {}, {}
     for key in want:
