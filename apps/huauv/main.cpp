@@ -134,9 +134,16 @@ int main(int argc, char** argv) {
   bench->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- report
-  auto* report = app.add_subcommand("report", "Write Table II (md, csv) and provenance from a run directory");
-  std::string report_dir;
-  report->add_option("RUN_DIR", report_dir, "directory with eval/*.h5 (and train/*/train.h5)")->required();
+  auto* report = app.add_subcommand("report", "Write Table II (md, csv) with few-seed statistics, and provenance, "
+                                               "from a run directory or published per-seed CSVs");
+  huauv::ReportCommand report_cmd;
+  report->add_option("RUN_DIR", report_cmd.run_dir, "directory with eval/*.h5 (and train/*/train.h5)");
+  report->add_option("--seeds-csv", report_cmd.seeds_csv,
+                     "also read the evaluations listed in a per-seed CSV (table2_seeds.csv columns; repeatable)")
+      ->allow_extra_args(false);
+  report->add_option("--out", report_cmd.out_dir, "write the tables here (default: RUN_DIR)");
+  report->add_option("--causes", report_cmd.causes,
+                     "CSV env,test,method,cause: measured causes of rows whose paper value lies outside our interval");
 
   try {
     app.parse(argc, argv);
@@ -184,7 +191,7 @@ int main(int argc, char** argv) {
       const int rc = huauv::run_train_command(c, cmd, g_stop, std::cout);
       return rc;
     }
-    if (*report) return huauv::run_report_command(report_dir, std::cout);
+    if (*report) return huauv::run_report_command(report_cmd, std::cout);
     if (*bench) {
       const double seconds = parse_seconds(bench_seconds);
       const auto c = load(bench_config, ov.list);

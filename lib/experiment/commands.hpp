@@ -6,6 +6,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "config/params.hpp"
 #include "experiment/eval.hpp"
@@ -44,5 +45,15 @@ int run_train_command(const LoadedConfig& c, const TrainCommand& cmd, const std:
 int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ostream& out);
 // Table II (table2.md, table2.csv) and provenance.md from RUN_DIR/eval/*.h5 and RUN_DIR/train/*.
 int run_report_command(const std::string& run_dir, std::ostream& out);
+// The same from eval files and/or published per-seed CSVs (`--seeds-csv`, the columns of
+// table2_seeds.csv), into `out_dir` (default RUN_DIR); `causes`: measured causes of the rows
+// whose paper value lies outside our interval (env,test,method,cause).
+struct ReportCommand {
+  std::string run_dir;  // may be empty when seeds_csv is not
+  std::vector<std::string> seeds_csv;
+  std::string out_dir;
+  std::string causes;
+};
+int run_report_command(const ReportCommand& cmd, std::ostream& out);
 
 }  // namespace huauv

@@ -1,8 +1,9 @@
-// `huauv report RUN_DIR`: Table II from the eval HDF5 files of a run directory, beside the
-// paper's values (docs/model.md §7), plus a provenance block. Files: RUN_DIR/eval/*.h5 (any name; each
-// file is one replicate of its (env, direction, method) row), RUN_DIR/train/*/train.h5.
-// Reading: report_read.cpp; aggregating and formatting: report_table.cpp; here the provenance
-// and the files.
+// `huauv report [RUN_DIR] [--seeds-csv F ...] [--out DIR] [--causes F]`: Table II from the eval
+// HDF5 files of a run directory and/or from published per-seed CSVs, with the few-seed
+// statistics of docs/statistics.md, beside the paper's values (docs/model.md §7), plus a
+// provenance block. Files: RUN_DIR/eval/*.h5 (any name; each file is one replicate of its
+// (env, direction, method, variant) row), RUN_DIR/train/*/train.h5. Reading: report_read.cpp;
+// statistics: report_stats.cpp; formatting: report_table.cpp; here the provenance and the files.
 #include <unistd.h>
 
 #include <algorithm>
@@ -97,21 +98,60 @@ std::string provenance(const fs::path& dir, const EvalFiles& evals) {
 }  // namespace
 
 int run_report_command(const std::string& run_dir, std::ostream& out) {
-  const fs::path dir(run_dir);
-  const fs::path eval_dir = dir / "eval";
-  if (!fs::is_directory(eval_dir)) throw UsageError(run_dir + ": no eval/ directory with HDF5 files to report");
-  const EvalFiles evals = read_eval_files(eval_dir);
-  const Table2Text t = format_table2(evals);
-  const std::string prov = provenance(dir, evals);
+  ReportCommand cmd;
+  cmd.run_dir = run_dir;
+  return run_report_command(cmd, out);
+}
+
+int run_report_command(const ReportCommand& cmd, std::ostream& out) {
+  if (cmd.run_dir.empty() && cmd.seeds_csv.empty()) throw UsageError("report: give RUN_DIR or --seeds-csv FILE");
+  if (cmd.run_dir.empty() && cmd.out_dir.empty()) throw UsageError("report: --out DIR is needed with --seeds-csv and no RUN_DIR");
+  const fs::path dir = cmd.out_dir.empty() ? fs::path(cmd.run_dir) : fs::path(cmd.out_dir);
+  EvalFiles evals;
+  if (!cmd.run_dir.empty()) {
+    const fs::path eval_dir = fs::path(cmd.run_dir) / "eval";
+    if (!fs::is_directory(eval_dir)) throw UsageError(cmd.run_dir + ": no eval/ directory with HDF5 files to report");
+    evals = read_eval_files(eval_dir);
+  }
+  for (const auto& f : cmd.seeds_csv) read_seeds_csv(f, evals);
+  check_duplicate_seeds(evals);
+  const Causes causes = cmd.causes.empty() ? Causes{} : read_causes_csv(cmd.causes);
+  if (!fs::is_directory(dir)) throw UsageError("--out " + dir.string() + ": not a directory");
+
+  const ReportStats st = compute_report_stats(evals);
+  const Table2Text t = format_table2(evals, st, causes);
+  const bool with_h5 = !evals.files.empty();
+  const std::string prov = with_h5 ? provenance(fs::path(cmd.run_dir), evals) : "";
+  std::string inputs;
+  if (!evals.csv_files.empty()) {
+    inputs = "## Inputs\n\nPer-seed CSVs (one line per evaluation file):";
+    for (const auto& f : evals.csv_files) inputs += " `" + f + "`";
+    inputs += ". Their evaluation files' commits and configs are not in them; see the provenance of the "
+              "report that wrote each.\n";
+  }
   // Each file is replaced atomically: a failure (a full disk) leaves the earlier one intact.
-  const std::pair<fs::path, std::string> outputs[] = {{dir / "table2.md", t.md + "\n" + prov},
-                                                      {dir / "table2.csv", t.csv},
-                                                      {dir / "table2_seeds.csv", t.seeds_csv},
-                                                      {dir / "provenance.md", prov}};
+  std::vector<std::pair<fs::path, std::string>> outputs = {
+      {dir / "table2.md", t.md + (inputs.empty() ? "" : "\n" + inputs) + (prov.empty() ? "" : "\n" + prov)},
+      {dir / "table2.csv", t.csv},
+      {dir / "table2_per_seed.csv", t.per_seed_csv},
+      {dir / "table2_improvement.csv", t.improvement_csv}};
+  // The per-file table and the provenance come from eval files only, so a report of published
+  // CSVs does not replace them (nor its own input).
+  if (with_h5) {
+    outputs.emplace_back(dir / "table2_seeds.csv", t.seeds_csv);
+    outputs.emplace_back(dir / "provenance.md", prov);
+  }
+  for (const auto& [path, text] : outputs)
+    for (const auto& in : cmd.seeds_csv) {
+      std::error_code ec;
+      if (fs::exists(path) && fs::equivalent(path, in, ec))
+        throw UsageError("--seeds-csv " + in + ": is also an output of this report (" + path.string() + ")");
+    }
   for (const auto& [path, text] : outputs) io::write_file_atomic(path.string(), text);
   out << t.md;
-  out << "wrote " << (dir / "table2.md").string() << ", " << (dir / "table2.csv").string() << ", "
-      << (dir / "table2_seeds.csv").string() << ", " << (dir / "provenance.md").string() << "\n";
+  out << "wrote";
+  for (std::size_t i = 0; i < outputs.size(); ++i) out << (i ? ", " : " ") << outputs[i].first.string();
+  out << "\n";
   return 0;
 }
 
