@@ -9,8 +9,14 @@
                             with the tank, the water surface and the risers; env 2 adds the x-y
                             projection (paper Figs. "traj")
 
+  fig_seeds_env{E}          every training seed's success as a dot per method, one panel per
+                            test, with our 95 % interval and the paper's value, from
+                            RUN_DIR/table2_per_seed.csv of `huauv report` (scripts/plot_seeds.py)
+
 The sample trial is chosen reproducibly: the lowest-index successful trial, else trial 0; its
-index is printed in the panel title. Usage: plot_figures.py RUN_DIR [--out DIR]
+index is printed in the panel title. A directory with table2_per_seed.csv and no eval/ (e.g.
+results/, written by `huauv report --seeds-csv`) gets the per-seed figures only.
+Usage: plot_figures.py RUN_DIR [--out DIR]
 """
 import argparse
 import glob
@@ -202,6 +208,20 @@ def fig_traj(run, out):
             save(fig, out, f"fig_traj_env{env}_{d}")
 
 
+def fig_seeds(run, out):
+    path = os.path.join(run, "table2_per_seed.csv")
+    if not os.path.exists(path):
+        return
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import plot_seeds  # noqa: E402  (scripts/plot_seeds.py)
+
+    records = plot_seeds.read_csv(path)
+    for env, recs in plot_seeds.group_records(records, "env", path).items():
+        title = f"Environment {env}: success per training seed" if env in ("1", "2") else f"{env}: success per training seed"
+        paths = plot_seeds.plot_seeds(recs, os.path.join(out, f"fig_seeds_env{env}"), ylabel="success (%)", title=title)
+        print(f"wrote {paths[0][:-4]}.png/.pdf")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run")
@@ -209,8 +229,12 @@ def main():
     a = ap.parse_args()
     out = a.out or os.path.join(a.run, "figures")
     os.makedirs(out, exist_ok=True)
-    if not os.path.isdir(os.path.join(a.run, "eval")):
-        sys.exit(f"plot_figures: {a.run} has no eval/ directory")
+    has_eval = os.path.isdir(os.path.join(a.run, "eval"))
+    if not has_eval and not os.path.exists(os.path.join(a.run, "table2_per_seed.csv")):
+        sys.exit(f"plot_figures: {a.run} has no eval/ directory and no table2_per_seed.csv")
+    fig_seeds(a.run, out)
+    if not has_eval:
+        return
     fig_rewards(a.run, out)
     fig_cmd(a.run, out)
     fig_traj(a.run, out)

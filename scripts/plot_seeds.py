@@ -10,9 +10,14 @@ Input CSV, one line per (row, method, seed):
                              same definition, a percentile bootstrap of the mean over seeds
                              (50000 resamples, numpy seed 0); its endpoints then differ from the
                              C++ ones by Monte-Carlo error only.
-Writes OUT.png and OUT.pdf (OUT defaults to the CSV path without .csv).
+  estimate, interval_kind    optional: the point the interval belongs to and what it is (`huauv
+                             report`: the IQM from 4 seeds up, else the mean; "IQM", "mean",
+                             "Wilson"); where absent, the mean of the seeds
+Other columns are ignored (table2_per_seed.csv of `huauv report` has more).
+Writes OUT.png and OUT.pdf (OUT defaults to the CSV path without .csv); with --group COL, one
+figure per value V of column COL, OUT_V.png and OUT_V.pdf (e.g. --group env: one per env).
 
-Usage: plot_seeds.py SEEDS.csv [--out OUT] [--ylabel TEXT] [--title TEXT]
+Usage: plot_seeds.py SEEDS.csv [--out OUT] [--group COL] [--ylabel TEXT] [--title TEXT]
 """
 import argparse
 import csv
@@ -61,6 +66,9 @@ def read_csv(path):
         for i, rec in enumerate(reader, start=2):
             rec = {k.strip(): v for k, v in rec.items() if k is not None}
             out.append({
+                "fields": rec,
+                "estimate": _number(rec.get("estimate"), path, i, "estimate", allow_empty=True),
+                "interval_kind": (rec.get("interval_kind") or "").strip(),
                 "row": rec["row"].strip(),
                 "method": rec["method"].strip(),
                 "seed": rec["seed"].strip(),
@@ -118,9 +126,18 @@ def plot_seeds(records, out, ylabel="value", title=None):
                 lo, hi = bootstrap_mean_interval(vals)
                 computed = True
             if lo is not None and hi is not None:
-                bar = ax.errorbar([j + 0.3], [vals.mean()], yerr=[[vals.mean() - lo], [hi - vals.mean()]],
+                est = next((r["estimate"] for r in recs if r["estimate"] is not None), None)
+                kind = next((r["interval_kind"] for r in recs if r["interval_kind"]), "")
+                center = vals.mean() if est is None else est
+                # A percentile interval need not contain its point; the bar still spans [lo, hi].
+                bar = ax.errorbar([j + 0.3], [center], yerr=[[max(0.0, center - lo)], [max(0.0, hi - center)]],
                                   fmt="o", color="black", ms=4, capsize=4, lw=1.2, zorder=4)
-                legend.setdefault("mean, our 95 % CI", bar)
+                if est is None:
+                    legend.setdefault("mean, our 95 % CI", bar)
+                else:
+                    legend.setdefault("our estimate and 95 % interval", bar)
+                if kind:
+                    ax.annotate(kind, (j + 0.3, hi), textcoords="offset points", xytext=(0, 3), ha="center", fontsize=6)
             paper = next((r["paper"] for r in recs if r["paper"] is not None), None)
             if paper is not None:
                 line, = ax.plot([j - 0.3, j + 0.45], [paper, paper], color="red", lw=1.5, zorder=5)
@@ -156,18 +173,35 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("csv", help="per-seed CSV (row, method, seed, value[, paper, ci_lo, ci_hi])")
     ap.add_argument("--out", help="output path without extension (default: the CSV's)")
+    ap.add_argument("--group", help="one figure per value of this column, OUT_<value>.png/.pdf")
     ap.add_argument("--ylabel", default="value")
     ap.add_argument("--title")
     args = ap.parse_args(argv)
     try:
         records = read_csv(args.csv)
+        groups = group_records(records, args.group, args.csv) if args.group else {None: records}
     except (InputError, OSError) as e:
         print(f"plot_seeds: {e}", file=sys.stderr)
         return 2
     out = args.out or os.path.splitext(args.csv)[0]
-    for p in plot_seeds(records, out, ylabel=args.ylabel, title=args.title):
-        print(f"wrote {p}")
+    for value, recs in groups.items():
+        title = args.title if value is None else f"{args.title or args.group} {value}"
+        for p in plot_seeds(recs, out if value is None else f"{out}_{value}", ylabel=args.ylabel, title=title):
+            print(f"wrote {p}")
     return 0
+
+
+def group_records(records, column, path):
+    """Records split by the value of `column`, in first-seen order; InputError if it is missing."""
+    if column not in records[0]["fields"]:
+        raise InputError(f"{path}: no column '{column}' to group by")
+    groups = {}
+    for r in records:
+        value = r["fields"][column].strip()
+        if not value or not all(c.isalnum() or c in "-_." for c in value):
+            raise InputError(f"{path}: column '{column}': '{value}' cannot name a file")
+        groups.setdefault(value, []).append(r)
+    return groups
 
 
 if __name__ == "__main__":

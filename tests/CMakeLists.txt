@@ -63,6 +63,12 @@ add_test(NAME plot_seeds_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_seeds_check.py ${CMAKE_BINARY_DIR}/plot_seeds_check)
 set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
 
+# `huauv report` on per-seed CSV fixtures: its statistics against values worked by hand and
+# against scipy.stats, the verdicts, refusals (exit 2) and the per-seed figures.
+add_test(NAME report_scipy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_check.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/report_check)
+set_tests_properties(report_scipy PROPERTIES TIMEOUT 120)
+
 # profiles/slurm on a private one-node SLURM (scripts/slurm_local.sh): resources, the time-limit
 # signal, retries and resume, and a clean shutdown by PID. Needs root and `install_deps.sh --slurm`;
 # skipped (77) when not root. About 2-3 min, mostly the 1-minute SLURM time limit of the long job.
