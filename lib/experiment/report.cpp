@@ -126,8 +126,8 @@ int run_report_command(const ReportCommand& cmd, std::ostream& out) {
   if (!evals.csv_files.empty()) {
     inputs = "## Inputs\n\nPer-seed CSVs (one line per evaluation file):";
     for (const auto& f : evals.csv_files) inputs += " `" + f + "`";
-    inputs += ". Their evaluation files' commits and configs are not in them; see the provenance of the "
-              "report that wrote each.\n";
+    inputs += ". Their evaluation files' commits, machine and configs are not in them: the report that read "
+              "those files wrote them to the provenance.md beside its table2_seeds.csv.\n";
   }
   // Each file is replaced atomically: a failure (a full disk) leaves the earlier one intact.
   std::vector<std::pair<fs::path, std::string>> outputs = {
