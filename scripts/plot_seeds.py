@@ -164,7 +164,8 @@ def plot_seeds(records, out, ylabel="value", title=None):
     paths = []
     for ext in ("png", "pdf"):
         paths.append(f"{out}.{ext}")
-        fig.savefig(paths[-1], dpi=130, bbox_inches="tight")
+        # No creation date in the PDF, so that regenerating the same table gives the same files.
+        fig.savefig(paths[-1], dpi=130, bbox_inches="tight", metadata={"CreationDate": None} if ext == "pdf" else None)
     plt.close(fig)
     return paths
 

@@ -243,6 +243,8 @@ for text, needle in [("env,test,method,file,trials\n1,Air-Water,DDPG,x.h5,100\n"
     check(r.returncode == 2 and needle in r.stderr, f"bad CSV: rc {r.returncode}, {r.stderr!r}, want {needle!r}")
 r = report("--seeds-csv", a)
 check(r.returncode == 2 and "--out" in r.stderr, f"--out needed: {r.stderr}")
+r = report("--seeds-csv", a + ".missing", "--out", out)
+check(r.returncode == 2 and "--seeds-csv " + a + ".missing: no such file" in r.stderr, f"missing CSV: {r.stderr}")
 # The report must not overwrite its own input.
 shutil.copy(a, os.path.join(out, "table2_per_seed.csv"))
 r = report("--seeds-csv", os.path.join(out, "table2_per_seed.csv"), "--out", out)

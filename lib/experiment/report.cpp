@@ -113,7 +113,12 @@ int run_report_command(const ReportCommand& cmd, std::ostream& out) {
     if (!fs::is_directory(eval_dir)) throw UsageError(cmd.run_dir + ": no eval/ directory with HDF5 files to report");
     evals = read_eval_files(eval_dir);
   }
-  for (const auto& f : cmd.seeds_csv) read_seeds_csv(f, evals);
+  for (const auto& f : cmd.seeds_csv) {
+    if (!fs::is_regular_file(f)) throw UsageError("--seeds-csv " + f + ": no such file");
+    read_seeds_csv(f, evals);
+  }
+  if (!cmd.causes.empty() && !fs::is_regular_file(cmd.causes))
+    throw UsageError("--causes " + cmd.causes + ": no such file");
   check_duplicate_seeds(evals);
   const Causes causes = cmd.causes.empty() ? Causes{} : read_causes_csv(cmd.causes);
   if (!fs::is_directory(dir)) throw UsageError("--out " + dir.string() + ": not a directory");

@@ -69,7 +69,9 @@ std::string seed_values(const RowStats& r, const char* sep, bool with_seed) {
 // What the interval is, in a few words.
 std::string interval_kind_text(const RowStats& r) {
   const std::size_t n = r.reps.size();
-  if (r.interval_kind == "Wilson") return "Wilson interval of the one evaluation's " + std::to_string(r.reps[0].trials) + " trials";
+  if (r.interval_kind == "Wilson")
+    return "Wilson interval of the one evaluation's " + std::to_string(r.reps[0].trials) + " trials" +
+           (r.reps[0].seed.empty() ? "" : "; one training seed, so it holds none of the seed-to-seed spread");
   std::string s = "bootstrap interval of the " + r.interval_kind + " over " + std::to_string(n) + " seeds";
   switch (r.success.seed_count) {
     case stats::SeedCount::kTooFew: return s + ", too few for it to mean much";
@@ -80,7 +82,8 @@ std::string interval_kind_text(const RowStats& r) {
 }
 
 std::string headline_interval(const RowStats& r) {
-  std::string flag = r.interval_kind == "Wilson" ? "Wilson" : r.interval_kind;
+  std::string flag = r.interval_kind;
+  if (r.interval_kind == "Wilson" && !r.reps[0].seed.empty()) flag += ", one seed";
   if (r.interval_kind != "Wilson" && r.success.seed_count == stats::SeedCount::kTooFew) flag += ", too few seeds";
   if (r.success.seed_count == stats::SeedCount::kFew) flag += ", few seeds";
   return interval(r.interval) + " " + flag;
