@@ -61,6 +61,22 @@ TEST(ReportVariants, PerReplicateKeysAndTheComputeSectionMakeNoVariant) {
   EXPECT_EQ(huauv::variant_labels({a, b, c}), (std::vector<std::string>{"", "", ""}));
 }
 
+// A section the method never reads makes no variant: DDPG files evaluated by binaries with
+// different `lee` defaults are one row; for the Lee baseline, so are different `agent` sections.
+// A key the method does read still splits the row.
+TEST(ReportVariants, SectionsTheMethodDoesNotReadMakeNoVariant) {
+  const std::string ddpg = "scenario: env1\nmethod: ddpg\n";
+  EXPECT_EQ(huauv::variant_labels({dumped(ddpg + "lee: {reference_speed: 0}\n"),
+                                   dumped(ddpg + "lee: {reference_speed: 0.25}\n")}),
+            (std::vector<std::string>{"", ""}));
+  const std::string lee = "scenario: env1\nmethod: lee\n";
+  EXPECT_EQ(huauv::variant_labels({dumped(lee + "agent: {batch_size: 64}\n"), dumped(lee + "agent: {batch_size: 32}\n")}),
+            (std::vector<std::string>{"", ""}));
+  EXPECT_EQ(huauv::variant_labels({dumped(lee + "lee: {reference_speed: 0}\n"),
+                                   dumped(lee + "lee: {reference_speed: 0.25}\n")}),
+            (std::vector<std::string>{"reference_speed=0.0", "reference_speed=0.25"}));
+}
+
 TEST(ReportVariants, KeysWithTheSameLastComponentAreNamedInFull) {
   const std::string base = "scenario: env1\nmethod: ddpg\n";
   const auto l = huauv::variant_labels({dumped(base + "agent: {noise_sigma: 0.3, tau: 0.01}\neval: {noise_sigma: 0.1}\n"),

@@ -48,6 +48,17 @@ bool per_replicate_key(const std::string& k) {
   return keys.count(k) || k == "compute" || k.rfind("compute.", 0) == 0;
 }
 
+// Sections the method never reads: a DRL agent flies without the Lee controller (a `lee` default
+// changed between binaries must not split a DDPG row), and the Lee baseline has no agent to train.
+bool unused_by_method(const std::string& k, const std::string& method) {
+  const auto in = [&](const char* section) {
+    const std::string s(section);
+    return k == s || k.rfind(s + ".", 0) == 0;
+  };
+  if (method == "lee") return in("agent") || in("train");
+  return in("lee");
+}
+
 // A node as one line of YAML flow style, so that a list or a mapping is one comparable value.
 std::string flow(const YAML::Node& n) {
   if (n.IsScalar()) return n.Scalar();
@@ -218,9 +229,11 @@ std::vector<std::string> variant_labels(const std::vector<std::string>& config_y
   std::set<std::string> all;
   for (const auto& f : flat)
     for (const auto& kv : f) all.insert(kv.first);
+  // One row's files share their method (it is part of the row key).
+  const std::string method = !flat.empty() && flat[0].count("method") ? flat[0].at("method") : "";
   std::vector<std::string> differ;
   for (const auto& k : all) {
-    if (per_replicate_key(k)) continue;
+    if (per_replicate_key(k) || unused_by_method(k, method)) continue;
     std::set<std::string> values;
     for (const auto& f : flat) values.insert(f.count(k) ? f.at(k) : "(none)");
     if (values.size() > 1) differ.push_back(k);
