@@ -16,6 +16,7 @@
 
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
+#include "experiment/policy_file.hpp"
 #include "experiment/version.hpp"
 #include "rl/serialize.hpp"
 
@@ -84,10 +85,11 @@ int main(int argc, char** argv) {
 
   // --- eval
   auto* eval = app.add_subcommand("eval", "Run the Table II test protocol (N trials) and write an HDF5 file");
-  std::string eval_config, eval_out, eval_ckpt;
+  std::string eval_config, eval_out, eval_ckpt, eval_policy;
   std::optional<std::string> eval_trials, eval_seed, eval_start, eval_target, eval_test;
   bool eval_no_traj = false;
-  eval->add_option("CONFIG", eval_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
+  eval->add_option("CONFIG", eval_config,
+                   "experiment YAML (or the embedded 'default' or 'quick'); with --policy, default the policy's own");
   eval->add_option("--trials", eval_trials, "number of trials (eval.trials, default 100)");
   eval->add_option("--seed", eval_seed, "trial i uses seed S+i (seed, default 0)");
   eval->add_option("--out", eval_out, "HDF5 output file (default: eval.h5)");
@@ -95,6 +97,7 @@ int main(int argc, char** argv) {
   eval->add_option("--start", eval_start, "start X,Y,Z (scenario.start)");
   eval->add_option("--target", eval_target, "target X,Y,Z (scenario.target)");
   eval->add_option("--checkpoint", eval_ckpt, "trained agent checkpoint (ddpg, sac, td3)");
+  eval->add_option("--policy", eval_policy, "policy file (docs/policy_format.md, e.g. models/*.policy), deterministic");
   eval->add_flag("--no-trajectories", eval_no_traj, "skip per-step trajectories");
   eval->add_option("--set", sets, set_help)->allow_extra_args(false);
 
@@ -112,6 +115,14 @@ int main(int argc, char** argv) {
                     "also keep OUT/checkpoints/epNNNNN.bin every N episodes, 0 = none "
                     "(train.keep_checkpoints_every); an output option, so a resume may change it");
   train->add_option("--set", sets, set_help)->allow_extra_args(false);
+
+  // --- export-policy
+  auto* export_policy =
+      app.add_subcommand("export-policy", "Write a checkpoint's deterministic policy as a policy file (docs/policy_format.md)");
+  std::string export_ckpt, export_out, export_config;
+  export_policy->add_option("CHECKPOINT", export_ckpt, "checkpoint.bin or checkpoints/epNNNNN.bin of a run")->required();
+  export_policy->add_option("--out", export_out, "policy file to write")->required();
+  export_policy->add_option("--config", export_config, "the run's config.yaml (default: the one of the checkpoint's run)");
 
   // --- config show
   auto* config = app.add_subcommand("config", "Config utilities");
@@ -161,12 +172,18 @@ int main(int argc, char** argv) {
       ov.option("--test", eval_test, "scenario.test");
       ov.point("--start", eval_start, "scenario.start");
       ov.point("--target", eval_target, "scenario.target");
-      const auto c = load(eval_config, ov.list);
+      if (eval_config.empty() && eval_policy.empty())
+        throw huauv::UsageError("eval: CONFIG is required (or --policy FILE, which embeds its config)");
+      const auto c = eval_config.empty() ? [&] {
+        auto r = huauv::resolve_policy_config(eval_policy, ov.list);
+        return huauv::LoadedConfig{std::move(r.cfg), r.source};
+      }() : load(eval_config, ov.list);
       huauv::EvalCommand cmd;
       cmd.trials = c.cfg.eval.trials;
       cmd.seed = c.cfg.seed;
       cmd.out = eval_out.empty() ? "eval.h5" : eval_out;
       cmd.checkpoint = eval_ckpt;
+      cmd.policy = eval_policy;
       cmd.record_trajectories = !eval_no_traj;
       const int rc = huauv::run_eval_command(c, cmd, g_stop, std::cout);
       return rc == 0 ? kExitOk : (rc == 130 ? kExitInterrupted : rc);
@@ -184,6 +201,7 @@ int main(int argc, char** argv) {
       const int rc = huauv::run_train_command(c, cmd, g_stop, std::cout);
       return rc;
     }
+    if (*export_policy) return huauv::run_export_policy_command(export_ckpt, export_config, export_out, std::cout);
     if (*report) return huauv::run_report_command(report_dir, std::cout);
     if (*bench) {
       const double seconds = parse_seconds(bench_seconds);
@@ -194,7 +212,7 @@ int main(int argc, char** argv) {
     std::cerr << "huauv: config error: " << e.what() << "\n";
     return kExitUsage;
   } catch (const huauv::FormatError& e) {
-    std::cerr << "huauv: bad checkpoint: " << e.what() << "\n";
+    std::cerr << "huauv: bad checkpoint or policy file: " << e.what() << "\n";
     return kExitUsage;
   } catch (const huauv::UsageError& e) {
     std::cerr << "huauv: " << e.what() << "\n";

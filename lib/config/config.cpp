@@ -1173,6 +1173,20 @@ ExperimentConfig parse_stored_config(const std::string& text, const std::string&
   return resolve_tree(t, source, true);
 }
 
+ResolvedConfig resolve_stored_config(const std::string& text, const std::string& source,
+                                     const std::vector<ConfigOverride>& overrides) {
+  Tree t = start_tree();
+  std::vector<std::filesystem::path> stack;
+  compose_text(t, text, Where{source, source, ".", true}, stack);
+  for (const ConfigOverride& o : overrides) apply_override(t, o);
+  ResolvedConfig r;
+  r.source = source;
+  r.cfg = resolve_tree(t, source, true);
+  const YAML::Node dumped = YAML::Load(dump_config(r.cfg));
+  collect_sources(dumped, "", r.cfg, t.origins, r.sources);
+  return r;
+}
+
 ExperimentConfig load_config(const std::string& path) { return resolve_config(path).cfg; }
 
 void validate_config(const ExperimentConfig& cfg, const std::string& source) {

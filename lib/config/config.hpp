@@ -50,6 +50,10 @@ ExperimentConfig parse_config(const std::string& yaml_text, const std::string& s
 // maybe by an older binary: also reads `agent.tau: -1` and `agent.critic_loss: auto`, which
 // older binaries wrote for "the method's default", as that default.
 ExperimentConfig parse_stored_config(const std::string& yaml_text, const std::string& source);
+// resolve_config for a stored resolved config (a policy file's, docs/policy_format.md), read as
+// parse_stored_config, then the overrides; `source` names it in messages.
+ResolvedConfig resolve_stored_config(const std::string& yaml_text, const std::string& source,
+                                     const std::vector<ConfigOverride>& overrides);
 // The fully resolved config as YAML (every key, defaults filled in). parse_config(dump) == cfg.
 std::string dump_config(const ExperimentConfig& cfg);
 // `config show --sources`: one line per key, "key: value  # who set it".

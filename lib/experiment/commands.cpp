@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "config/config.hpp"
 #include "experiment/checkpoint.hpp"
 #include "experiment/continued_training.hpp"
+#include "experiment/policy_file.hpp"
 #include "experiment/train.hpp"
 #include "experiment/version.hpp"
 #include "rl/agent.hpp"
@@ -36,7 +38,17 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
 
   Policy policy;
   std::unique_ptr<rl::Agent> agent;
-  if (cfg.method == Method::lee) {
+  std::shared_ptr<PolicyFile> shipped;
+  if (!cmd.policy.empty()) {
+    if (!cmd.checkpoint.empty()) throw UsageError("--policy and --checkpoint: give one of them");
+    shipped = std::make_shared<PolicyFile>(load_policy_file(cmd.policy));
+    check_policy_config(*shipped, cmd.policy, cfg, c.source);
+    policy = [p = shipped](const Observation& o) {
+      float act[kActDim];
+      p->policy.act(o.data(), act);
+      return Eigen::Vector3d(act[0], act[1], act[2]);
+    };
+  } else if (cfg.method == Method::lee) {
     if (!cmd.checkpoint.empty()) throw UsageError("--checkpoint given but the config's method is lee (no network)");
   } else {
     if (cmd.checkpoint.empty())
@@ -52,7 +64,9 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
   }
   EvalOptions opt;
   std::optional<ContinuedTrainingTest> continued;
-  if (agent && cfg.eval.continue_training) {
+  if (shipped) {
+    opt.learner_state = [alpha = shipped->provenance.alpha] { return LearnerState{alpha, 0}; };
+  } else if (agent && cfg.eval.continue_training) {
     continued.emplace(cfg, *agent, cmd.seed);
     continued->attach(opt);
     policy = continued->policy();
@@ -66,7 +80,7 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
   opt.trials = cmd.trials;
   opt.seed = cmd.seed;
   opt.out = cmd.out;
-  opt.checkpoint = cmd.checkpoint;
+  opt.checkpoint = shipped ? cmd.policy : cmd.checkpoint;
   opt.record_trajectories = cmd.record_trajectories;
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t steps = 0;

@@ -29,6 +29,7 @@ struct EvalCommand {
   std::uint64_t seed = 0;
   std::string out = "eval.h5";
   std::string checkpoint;
+  std::string policy;  // a policy file (docs/policy_format.md), instead of checkpoint
   bool record_trajectories = true;
 };
 
