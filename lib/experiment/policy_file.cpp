@@ -1,5 +1,6 @@
 #include "experiment/policy_file.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -47,14 +48,27 @@ rl::Activation activation_from(std::uint8_t c, const std::string& path) {
 
 std::string sizes_text(const std::vector<int>& s) {
   std::string t;
-  for (std::size_t i = 0; i < s.size(); ++i) t += (i ? "-" : "") + std::to_string(s[i]);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i) t += '-';
+    t += std::to_string(s[i]);
+  }
   return t;
 }
 
+// Shortest text that reads back to x, as in messages about config keys.
 std::string num(double x) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.17g", x);
-  return b;
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
+std::string list_text(const std::vector<int>& v) {
+  std::string t = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) t += ", ";
+    t += std::to_string(v[i]);
+  }
+  return t + "]";
 }
 
 Method method_from(const std::string& name, const std::string& path) {
@@ -115,7 +129,7 @@ const std::vector<InterfaceKey>& interface_keys() {
   static const std::vector<InterfaceKey> keys = {
       {"method", [](const ExperimentConfig& c) { return std::string(method_name(c.method)); }},
       {"agent.actor_hidden",
-       [](const ExperimentConfig& c) { return "[" + sizes_text(c.agent.actor_hidden) + "]"; }},
+       [](const ExperimentConfig& c) { return list_text(c.agent.actor_hidden); }},
       {"sensor.beams", [](const ExperimentConfig& c) { return std::to_string(c.sensor.beams); }},
       {"sensor.fov_min_deg", [](const ExperimentConfig& c) { return num(c.sensor.fov_min_deg); }},
       {"sensor.fov_max_deg", [](const ExperimentConfig& c) { return num(c.sensor.fov_max_deg); }},
