@@ -236,6 +236,43 @@ TEST(PolicyFile, ExportRefusesAConfigThatIsNotTheRuns) {
   EXPECT_NE(r.out.find("config.yaml not found"), std::string::npos) << r.out;
 }
 
+// A config.yaml written before scenarios had named tests reads back with env 1's tests, whatever
+// its scenario; export gives it the tests of its built-in scenario, so `--test` flies env 2's pairs.
+TEST(PolicyFile, ExportRestoresTheNamedTestsOfAnOldConfig) {
+  const fs::path cfg = tmp("env2.yaml"), dir = tmp("env2_run");
+  fs::remove_all(dir);
+  std::string yaml = tiny_yaml("ddpg");
+  yaml.replace(yaml.find("env1"), 4, "env2");
+  std::ofstream(cfg) << yaml;
+  CmdResult r = run("train " + cfg.string() + " --episodes 2 --seed 5 --out " + dir.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  // The run's config.yaml as the older binary wrote it: no scenario.tests, no scenario.test.
+  std::ifstream in(dir / "config.yaml");
+  std::string old, line;
+  bool in_tests = false;
+  while (std::getline(in, line)) {
+    if (line == "  tests:") in_tests = true;
+    else if (in_tests && line.rfind("    ", 0) != 0) in_tests = false;
+    if (in_tests || line.rfind("  test:", 0) == 0) continue;
+    old += line + "\n";
+  }
+  in.close();
+  ASSERT_EQ(old.find("air_water"), std::string::npos) << old;
+  std::ofstream(dir / "config.yaml") << old;
+  ASSERT_TRUE(parse_stored_config(old, "old").scenario.tests.at(0).target == scenario_env1().tests.at(0).target);
+  const fs::path pol = tmp("env2.policy");
+  r = run("export-policy " + (dir / "checkpoint.bin").string() + " --out " + pol.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const ExperimentConfig c = parse_stored_config(load_policy_file(pol.string()).config_yaml, "embedded");
+  ASSERT_EQ(c.scenario.tests.size(), scenario_env2().tests.size());
+  for (std::size_t i = 0; i < c.scenario.tests.size(); ++i) {
+    EXPECT_EQ(c.scenario.tests[i].name, scenario_env2().tests[i].name);
+    EXPECT_EQ(c.scenario.tests[i].start, scenario_env2().tests[i].start);
+    EXPECT_EQ(c.scenario.tests[i].target, scenario_env2().tests[i].target);
+  }
+  EXPECT_NE(scenario_env2().tests.at(0).target, scenario_env1().tests.at(0).target);
+}
+
 // models/: every manifest row's policy file is there, with its recorded size, and loads; the
 // rows of models/ddpg_env1_s2.policy are reproduced by `huauv eval --policy` with the Table II
 // protocol (100 trials, seeds 1000-1099), success exactly and the mean times to the manifest's
