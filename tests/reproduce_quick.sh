@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# CTest: the --quick path of scripts/reproduce_table2.sh from scratch, then a rerun that must
-# skip every finished step, and checks of the outputs (12 Table II rows, figures).
+# CTest: the --quick path of scripts/reproduce_table2.sh (the Snakemake workflow with
+# configs/sweeps/table2_quick.yaml) from scratch, then a rerun that must find nothing to do,
+# and checks of the outputs (12 Table II rows, manifest, figures).
 set -euo pipefail
 OUT="$1"
 rm -rf "$OUT"
@@ -23,10 +24,19 @@ for row in 1,Air-Water,100.00 1,Water-Air,100.00 2,Air-Water,0.00 2,Water-Air,0.
   grep -q "^$env,$dir,LEE,.*,$pct,,1,10," "$OUT/table2.csv" \
     || { echo "env $env $dir LEE row not $pct %"; grep LEE "$OUT/table2.csv"; exit 1; }
 done
-# Resumable: a second run skips every training and DRL eval step (the LEE rows always rerun).
-"$(dirname "$0")/../scripts/reproduce_table2.sh" --quick --out "$OUT" > "$OUT/rerun.txt"
-skipped=$(grep -c "skipped (done)" "$OUT/rerun.txt")
-[ "$skipped" = 12 ] || { echo "rerun skipped $skipped steps, expected 12"; cat "$OUT/rerun.txt"; exit 1; }
+# The manifest lists the 4 trainings (each with its 2 evals) and the 4 LEE rows.
+[ "$(grep -c '^train,' "$OUT/manifest.csv")" = 4 ] && [ "$(grep -c '^baseline,' "$OUT/manifest.csv")" = 4 ] \
+  && grep -q '^train,sac_env2_s0,table2/quick/sac_env2.yaml,,0,train/sac_env2_s0,configs/sac_env2.yaml,eval/env2_air_water_sac_s0.h5 eval/env2_water_air_sac_s0.h5$' "$OUT/manifest.csv" \
+  || { echo "manifest.csv"; cat "$OUT/manifest.csv"; exit 1; }
+for r in ddpg_env1 sac_env1 ddpg_env2 sac_env2; do
+  [ -s "$OUT/train/${r}_s0/done.json" ] || { echo "no done marker for $r"; exit 1; }
+done
+# Resumable: a second run finds every step up to date and runs nothing (Snakemake prints no job).
+t0=$(stat -c %Y "$OUT/table2.csv")
+"$(dirname "$0")/../scripts/reproduce_table2.sh" --quick --out "$OUT" > "$OUT/rerun.txt" 2>&1
+grep -q "^Nothing to be done" "$OUT/rerun.txt" && ! grep -Eq "^(local)?rule " "$OUT/rerun.txt" \
+  || { echo "rerun did something"; cat "$OUT/rerun.txt"; exit 1; }
+[ "$(stat -c %Y "$OUT/table2.csv")" = "$t0" ] || { echo "rerun rewrote table2.csv"; exit 1; }
 # A run directory belongs to one set of configs: the full preset into the quick directory is
 # refused with exit 2 before anything runs, and the quick configs stay as they were.
 before=$(cat "$OUT"/configs/*.yaml | md5sum)

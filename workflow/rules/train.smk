@@ -1,0 +1,22 @@
+# One training per run directory. The declared output is only the done marker, written
+# atomically after huauv finished: Snakemake deletes the outputs of an incomplete job before it
+# reruns it, and must never delete a checkpoint. A rerun after a kill, or a retry after SLURM's
+# time-limit signal (huauv checkpoints and exits 130), resumes from train/<run>/checkpoint.bin.
+# Each training's output goes to train/<run>/train.log, appended across resumes.
+rule train:
+    input: cfg=lambda w: config_file(RUNS[w.run]["config"])
+    output: "train/{run}/done.json"
+    wildcard_constraints: run=one_of(RUNS)
+    params:
+        seed=lambda w: RUNS[w.run]["seed"],
+        keep=lambda w: f"--keep-checkpoints-every {RUNS[w.run]['keep']}" if RUNS[w.run]["keep"] else "",
+    threads: 1
+    resources:
+        mem_mb=lambda w: RUNS[w.run]["mem_mb"],
+        runtime=lambda w: RUNS[w.run]["runtime"],
+    shell:
+        "d=train/{wildcards.run}; resume=; if [ -e $d/checkpoint.bin ]; then resume=--resume; fi; "
+        "echo \"== $(date -u +%FT%TZ) $(hostname -s) pid $$ ${{resume:-start}}\" >> $d/train.log; "
+        "{BIN:q} train {input.cfg:q} --out $d --seed {params.seed} $resume {params.keep} >> $d/train.log 2>&1 "
+        "|| {{ rc=$?; echo \"train {wildcards.run}: huauv exited $rc; log $d/train.log:\" >&2; tail -n 5 $d/train.log >&2; exit $rc; }}; "
+        "{PY} {SWEEP_PY:q} done $d"
