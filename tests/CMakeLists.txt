@@ -25,7 +25,15 @@ endforeach()
 # The --quick path of the Table II pipeline (training, 12 evals, report, figures, resume).
 add_test(NAME reproduce_table2_quick
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_quick.sh ${CMAKE_BINARY_DIR}/reproduce_quick)
-set_tests_properties(reproduce_table2_quick PROPERTIES TIMEOUT 600
+set_tests_properties(reproduce_table2_quick PROPERTIES TIMEOUT 600 LABELS workflow
+                     ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+
+# The Snakemake workflow killed (SIGKILL to its process group) at a random moment inside
+# training and rerun: resumed from the checkpoints, bit-identical to an uninterrupted run.
+# HUAUV_KILL_SEED=N in the environment reproduces a draw.
+add_test(NAME workflow_kill_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/kill_resume.sh ${CMAKE_BINARY_DIR}/workflow_kill_resume)
+set_tests_properties(workflow_kill_resume PROPERTIES TIMEOUT 300 LABELS workflow
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
 # scripts/eval_kept_checkpoints.py against direct evaluations of the kept checkpoints.
