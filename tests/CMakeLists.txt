@@ -36,6 +36,13 @@ add_test(NAME workflow_kill_resume
 set_tests_properties(workflow_kill_resume PROPERTIES TIMEOUT 300 LABELS workflow
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
+# workflow/scripts/adopt_runs.py: finished run directories with the sweep's config and seed are
+# adopted (not retrained), others skipped, the sources left untouched.
+add_test(NAME workflow_adopt
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/adopt.sh ${CMAKE_BINARY_DIR}/workflow_adopt)
+set_tests_properties(workflow_adopt PROPERTIES TIMEOUT 300 LABELS workflow
+                     ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+
 # scripts/eval_kept_checkpoints.py against direct evaluations of the kept checkpoints.
 add_test(NAME eval_kept_checkpoints_quick
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_kept_quick.sh ${CMAKE_BINARY_DIR}/eval_kept_quick)
@@ -76,7 +83,7 @@ set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
 # skipped (77) when not root. About 2-3 min, mostly the 1-minute SLURM time limit of the long job.
 add_test(NAME slurm_profile_local_cluster
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh ${CMAKE_BINARY_DIR}/slurm_test)
-set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 420 LABELS slurm
+set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 600 LABELS slurm
                      SKIP_RETURN_CODE 77)
 
 # The Python module's tests (pytest, tests/python/).

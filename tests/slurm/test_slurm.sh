@@ -3,8 +3,12 @@
 # independent jobs, a job longer than its 1-minute time limit, and a job that needs all three.
 # The long job must get SLURM's SIGTERM before its limit (--signal=B:TERM@lead), checkpoint,
 # fail, be resubmitted by restart-times, resume, and end with the result of an uninterrupted
-# run. Afterwards the cluster is shut down by PID and nothing of it may be left running, also
-# when a check fails (trap). Usage: test_slurm.sh WORKDIR
+# run. At the same time (the long job mostly sleeps) the --quick Table II workflow
+# (scripts/reproduce_table2.sh --quick --slurm: 4 trainings, 12 evals, report, figures, each a
+# SLURM job) runs on the same cluster, and its report must equal a local run's; the trainings'
+# threads, mem_mb and runtime must have reached sbatch. Afterwards the cluster is shut down by
+# PID and nothing of it may be left running, also when a check fails (trap).
+# Usage: test_slurm.sh WORKDIR
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 W=$(realpath -m "${1:?usage: test_slurm.sh WORKDIR}")
@@ -24,6 +28,9 @@ CL=$(mktemp -d /tmp/huauv-slurm.XXXXXX)
 fail() { echo "test_slurm: FAIL: $*"; exit 1; }
 cleanup() {
   rc=$?
+  # The quick workflows of a failed run first (Snakemake cancels its SLURM jobs on TERM).
+  for p in ${p_local:-} ${p_slurm:-}; do kill -TERM "$p" 2>/dev/null && rc=1 || true; done
+  for p in ${p_local:-} ${p_slurm:-}; do wait "$p" 2>/dev/null || true; done
   "$REPO/scripts/slurm_local.sh" down "$CL" || rc=1
   left=$(pgrep -f -- "$CL" || true)
   [ -z "$left" ] || { echo "test_slurm: FAIL: still running after down: $left"; rc=1; }
@@ -49,6 +56,13 @@ t_up=$((SECONDS - t0))
 # into each attempt, of which the start-up of Snakemake inside the job takes several seconds.
 mkdir -p "$W/run"
 t1=$SECONDS
+# The quick Table II, locally and through the cluster, alongside the long job.
+HUAUV_BIN=${HUAUV_BIN:-$REPO/build/apps/huauv}
+export HUAUV_BIN
+"$REPO/scripts/reproduce_table2.sh" --quick --out "$W/quick_local" >"$W/quick_local.log" 2>&1 &
+p_local=$!
+"$REPO/scripts/reproduce_table2.sh" --quick --slurm --out "$W/quick_slurm" >"$W/quick_slurm.log" 2>&1 &
+p_slurm=$!
 cd "$W"
 snakemake --profile "$REPO/profiles/slurm" -s "$REPO/tests/slurm/Snakefile" --directory "$W/run" \
   --restart-times 5 --config steps=$STEPS dt=$DT lead=$LEAD >"$W/snakemake.log" 2>&1 ||
@@ -94,4 +108,28 @@ for kv in "NumCPUs=1" "TimeLimit=00:01:00" "JobState=COMPLETED" "mem=200M"; do
   grep -q "$kv" <<<"$info" || fail "part job $jp lacks $kv: $info"
 done
 [ "$("$REPO/scripts/slurm_status.py" "$jp")" = success ] || fail "slurm_status.py $jp is not success"
+
+# The quick Table II through SLURM: every training and eval ran as a job of this cluster, the
+# trainings with the resources of configs/sweeps/table2_quick.yaml, and the report equals the
+# local run's.
+wait $p_local || { tail -n 30 "$W/quick_local.log"; fail "local quick workflow failed"; }
+wait $p_slurm || { tail -n 40 "$W/quick_slurm.log"; fail "quick workflow through profiles/slurm failed (log: $W/quick_slurm.log)"; }
+t_quick=$((SECONDS - t1))
+Q=$W/quick_slurm
+for rule_n in train:4 eval:12 report:1 figures:1; do
+  n=$(ls "$Q"/logs/slurm/${rule_n%:*}/ 2>/dev/null | wc -l)
+  [ "$n" -ge "${rule_n#*:}" ] || fail "$n SLURM job logs of rule ${rule_n%:*}, expected ${rule_n#*:}"
+done
+for log in "$Q"/logs/slurm/train/*.log; do
+  j=${log##*-}; j=${j%.log}
+  info=$(scontrol show job -o "$j")
+  for kv in "NumCPUs=1" "TimeLimit=00:10:00" "JobState=COMPLETED" "mem=1000M"; do
+    grep -q "$kv" <<<"$info" || fail "training job $j lacks $kv: $info"
+  done
+done
+for f in table2.csv table2_seeds.csv; do
+  cmp -s "$W/quick_local/$f" "$Q/$f" || { diff "$W/quick_local/$f" "$Q/$f" | head; fail "$f through SLURM differs from the local run's"; }
+done
+[ -s "$Q/figures/figures.done" ] || fail "no figures from the SLURM run"
+echo "test_slurm: quick Table II through SLURM equals the local run ($(($(wc -l <"$Q/table2.csv") - 1)) rows); both done ${t_quick} s after the start"
 echo "test_slurm: cluster up in ${t_up} s, workflow ${t_run} s"

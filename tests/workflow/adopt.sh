@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# CTest workflow_adopt: run directories trained outside the workflow are adopted into a sweep's
+# OUT only when their resolved config and seed match a run and their training finished; the
+# workflow then trains only the rest, and the adopted run's evaluation equals one of a run the
+# workflow trained itself. Usage: adopt.sh WORKDIR
+set -euo pipefail
+REPO=$(cd "$(dirname "$0")/../.." && pwd)
+W=$(realpath -m "${1:?usage: adopt.sh WORKDIR}")
+BIN=${HUAUV_BIN:-$REPO/build/apps/huauv}
+PY=/usr/bin/python3
+fail() { echo "adopt: FAIL: $*"; exit 1; }
+rm -rf "$W" && mkdir -p "$W/src"
+cat > "$W/sweep.yaml" <<'YAML'
+seeds: [0, 1]
+tests: [air_water]
+trials: 2
+experiments:
+  - {name: ddpg, experiment: table2/quick/ddpg_env1.yaml}
+grid:
+  train.episodes: [6]
+YAML
+Q=$REPO/configs/experiments/table2/quick/ddpg_env1.yaml
+# Finished and matching seed 1; finished but seed 7 (no run of the sweep); seed 0 with 4
+# episodes where the sweep asks for 6 (train.episodes is part of the config).
+"$BIN" train "$Q" --set train.episodes=6 --seed 1 --out "$W/src/s1" >/dev/null
+"$BIN" train "$Q" --set train.episodes=6 --seed 7 --out "$W/src/s7" >/dev/null
+"$BIN" train "$Q" --set train.episodes=4 --seed 0 --out "$W/src/s0_short" >/dev/null
+before=$(cd "$W/src" && find . -type f -exec md5sum {} + | sort)
+"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/sweep.yaml" --into "$W/out" --link \
+  "$W/src/s1" "$W/src/s7" "$W/src/s0_short" > "$W/adopt.txt" 2>&1 || { cat "$W/adopt.txt"; fail "adopt_runs.py failed"; }
+cat "$W/adopt.txt"
+grep -q "adopt: ddpg-episodes=6_s1 <- $W/src/s1" "$W/adopt.txt" || fail "s1 not adopted"
+grep -q "s7: its config and seed 7 match no run" "$W/adopt.txt" || fail "s7 not refused"
+grep -q "s0_short: its config and seed 0 match no run" "$W/adopt.txt" || fail "s0_short (4 episodes) not refused"
+grep -q "^adopt: 1 run(s) adopted" "$W/adopt.txt" || fail "adopted count"
+[ -L "$W/out/train/ddpg-episodes=6_s1/checkpoint.bin" ] || fail "--link did not symlink the checkpoint"
+[ ! -e "$W/out/train/ddpg-episodes=6_s0" ] || fail "a run directory for seed 0 was made"
+# A second adoption keeps the run.
+"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/sweep.yaml" --into "$W/out" "$W/src/s1" | grep -q "already finished" || fail "re-adoption not kept"
+# The workflow trains seed 0 only, and evaluates both.
+"$REPO/scripts/workflow.sh" "$W/sweep.yaml" "$W/out" > "$W/flow.txt" 2>&1 || { tail -n 30 "$W/flow.txt"; fail "workflow failed"; }
+n=$(grep -c "^rule train:" "$W/flow.txt" || true)
+[ "$n" = 1 ] && grep -A6 "^rule train:" "$W/flow.txt" | grep -q "wildcards: run=ddpg-episodes=6_s0" || fail "the workflow ran $n trainings, expected seed 0 only"
+[ "$(cd "$W/src" && find . -type f -exec md5sum {} + | sort)" = "$before" ] || fail "adoption changed a source file"
+# The adopted run's eval equals an eval of the same checkpoint run by hand.
+"$BIN" eval "$W/out/configs/ddpg-episodes=6.yaml" --test air_water --checkpoint "$W/src/s1/checkpoint.bin" \
+  --trials 2 --seed 1000 --out "$W/direct.h5" >/dev/null
+REPO=$REPO $PY - "$W/direct.h5" "$W/out/eval/ddpg-episodes=6_s1_air_water.h5" <<'PYEOF' || fail "adopted eval differs"
+import os, sys
+sys.path.insert(0, os.path.join(os.environ["REPO"], "tests", "golden"))
+from regress import digest
+a, b = digest(sys.argv[1]), digest(sys.argv[2])
+assert a == b and len(a) > 3, sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+PYEOF
+grep -q '^train,ddpg-episodes=6_s1,table2/quick/ddpg_env1.yaml,train.episodes=6,1,train/ddpg-episodes=6_s1,' "$W/out/manifest.csv" || { cat "$W/out/manifest.csv"; fail "manifest"; }
+echo "adopt: PASS"
