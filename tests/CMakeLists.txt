@@ -36,6 +36,12 @@ add_test(NAME workflow_kill_resume
 set_tests_properties(workflow_kill_resume PROPERTIES TIMEOUT 300 LABELS workflow
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
+# Sweep specs: expansion (names, overrides, manifest) and errors (exit 2 naming file and key).
+add_test(NAME workflow_sweep_spec
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/spec.sh ${CMAKE_BINARY_DIR}/workflow_sweep_spec)
+set_tests_properties(workflow_sweep_spec PROPERTIES TIMEOUT 120 LABELS workflow
+                     ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+
 # workflow/scripts/adopt_runs.py: finished run directories with the sweep's config and seed are
 # adopted (not retrained), others skipped, the sources left untouched.
 add_test(NAME workflow_adopt

@@ -181,8 +181,11 @@ def expand(spec_path, bin_, seeds=None):
     if plan["figures"] not in (None, "table2"):
         raise SpecError(f"{where}: figures must be table2 (scripts/plot_figures.py) or left out")
 
-    def add_config(cid, exp, sets, trained):
-        text = config_show(bin_, exp, sets)
+    def add_config(cid, exp, sets, trained, w):
+        try:
+            text = config_show(bin_, exp, sets)
+        except SpecError as e:
+            raise SpecError(f"{w}: {e}")
         old = plan["configs"].get(cid)
         if old and old["text"] != text:
             raise SpecError(f"{where}: two experiments give the config name {cid!r} with different configs")
@@ -208,7 +211,7 @@ def expand(spec_path, bin_, seeds=None):
             sets = list(extra.items()) + point
             tag = override_tag(point)
             cid = fmt("{name}{overrides}", {"name": name, "overrides": tag}, w)
-            text = add_config(cid, exp, sets, True)
+            text = add_config(cid, exp, sets, True, w)
             episodes = int(yaml.safe_load(text)["train"]["episodes"])
             for seed in seed_list:
                 fields = dict(fields0, name=name, overrides=tag, seed=seed)
@@ -236,7 +239,7 @@ def expand(spec_path, bin_, seeds=None):
         exp = experiment_path(b["experiment"], w)
         ev = fmt(str(b.get("eval_name", os.path.splitext(os.path.basename(exp))[0])), {}, w)
         sets = list((b.get("set") or {}).items())
-        add_config(ev, exp, sets, False)
+        add_config(ev, exp, sets, False, w)
         if ev in plan["evals"]:
             raise SpecError(f"{w}: eval_name {ev!r} is taken")
         # A baseline flies its config's own test unless tests are given.
