@@ -43,7 +43,7 @@ set_tests_properties(workflow_sweep_spec PROPERTIES TIMEOUT 120 LABELS workflow
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
 # workflow/scripts/adopt_runs.py: finished run directories with the sweep's config and seed are
-# adopted (not retrained), others skipped, the sources left untouched.
+# adopted (not retrained), others skipped, the sources left untouched; kept checkpoints evaluated.
 add_test(NAME workflow_adopt
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/adopt.sh ${CMAKE_BINARY_DIR}/workflow_adopt)
 set_tests_properties(workflow_adopt PROPERTIES TIMEOUT 300 LABELS workflow

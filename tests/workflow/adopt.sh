@@ -53,4 +53,30 @@ a, b = digest(sys.argv[1]), digest(sys.argv[2])
 assert a == b and len(a) > 3, sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
 PYEOF
 grep -q '^train,ddpg-episodes=6_s1,table2/quick/ddpg_env1.yaml,train.episodes=6,1,train/ddpg-episodes=6_s1,' "$W/out/manifest.csv" || { cat "$W/out/manifest.csv"; fail "manifest"; }
+
+# Kept checkpoints: a sweep that keeps one every 3 episodes evaluates each (eval_kept), equal to
+# a direct eval of that checkpoint; a source without them is not adopted.
+cat > "$W/keep.yaml" <<'YAML'
+seeds: [1]
+tests: [water_air]
+trials: 2
+keep_checkpoints_every: 3
+experiments:
+  - {name: ddpg, experiment: table2/quick/ddpg_env1.yaml, set: {train.episodes: 6}}
+YAML
+"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/keep.yaml" --into "$W/keep" "$W/src/s1" | grep -q "lacks the checkpoints kept every 3 episodes" \
+  || fail "a source without kept checkpoints was adopted"
+"$REPO/scripts/workflow.sh" "$W/keep.yaml" "$W/keep" > "$W/keep.txt" 2>&1 || { tail -n 30 "$W/keep.txt"; fail "keep workflow failed"; }
+for ep in 00003 00006; do
+  "$BIN" eval "$W/keep/configs/ddpg.yaml" --test water_air --checkpoint "$W/keep/train/ddpg_s1/checkpoints/ep$ep.bin" \
+    --no-trajectories --trials 2 --seed 1000 --out "$W/kept_direct_$ep.h5" >/dev/null
+  REPO=$REPO $PY - "$W/kept_direct_$ep.h5" "$W/keep/eval_kept/ddpg_s1/ep${ep}_water_air.h5" <<'PYEOF' || fail "eval_kept ep$ep differs"
+import os, sys
+sys.path.insert(0, os.path.join(os.environ["REPO"], "tests", "golden"))
+from regress import digest
+a, b = digest(sys.argv[1]), digest(sys.argv[2])
+assert a == b and len(a) > 3, sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+PYEOF
+done
+[ "$(ls "$W/keep/eval_kept/ddpg_s1")" = "$(printf 'ep00003_water_air.h5\nep00006_water_air.h5')" ] || fail "eval_kept files: $(ls "$W/keep/eval_kept/ddpg_s1")"
 echo "adopt: PASS"

@@ -376,6 +376,13 @@ def adopt(plan, out, bin_, srcs, link=False, log=print):
             continue
         for run in runs:
             dst = os.path.join(out, "train", run)
+            keep = plan["runs"][run]["keep"]
+            missing = [k for k in plan["kept"] if plan["kept"][k]["run"] == run and not os.path.isfile(
+                os.path.join(src, "checkpoints", f"ep{plan['kept'][k]['episode']:05d}.bin"))]
+            if missing:
+                log(f"adopt: {src}: lacks the checkpoints kept every {keep} episodes that {plan['spec']} "
+                    f"evaluates (checkpoints/ep{plan['kept'][missing[0]]['episode']:05d}.bin); skipped")
+                continue
             if os.path.exists(os.path.join(dst, "done.json")):
                 log(f"adopt: {run}: already finished in {dst}; kept")
                 continue
