@@ -54,6 +54,12 @@ assert a == b and len(a) > 3, sorted(k for k in set(a) | set(b) if a.get(k) != b
 PYEOF
 grep -q '^train,ddpg-episodes=6_s1,table2/quick/ddpg_env1.yaml,train.episodes=6,1,train/ddpg-episodes=6_s1,' "$W/out/manifest.csv" || { cat "$W/out/manifest.csv"; fail "manifest"; }
 
+# The same through the spec's reuse: key (globs relative to the spec file).
+{ cat "$W/sweep.yaml"; echo "reuse: [src/s*]"; } > "$W/reuse.yaml"
+$PY "$REPO/workflow/scripts/sweep.py" prepare "$W/reuse.yaml" "$W/rout" --bin "$BIN" > "$W/reuse.txt" 2>&1 || { cat "$W/reuse.txt"; fail "prepare with reuse"; }
+grep -q "\"adopted_from\": \"$W/src/s1\"" "$W/rout/train/ddpg-episodes=6_s1/done.json" && [ "$(ls "$W/rout/train")" = "ddpg-episodes=6_s1" ] \
+  || { cat "$W/reuse.txt"; fail "reuse: did not adopt exactly src/s1"; }
+
 # Kept checkpoints: a sweep that keeps one every 3 episodes evaluates each (eval_kept), equal to
 # a direct eval of that checkpoint; a source without them is not adopted.
 cat > "$W/keep.yaml" <<'YAML'

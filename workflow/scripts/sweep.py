@@ -300,8 +300,10 @@ def prepare(spec_path, out, bin_, seeds=None):
                     continue  # an older file that resolves to the same config: keep it (and its mtime)
         write_if_changed(dst, c["text"])
     write_if_changed(os.path.join(out, "manifest.csv"), manifest(plan))
-    if plan["reuse"]:
-        adopt(plan, out, bin_, plan["reuse"])
+    # (Each parse of the Snakefile, also in each SLURM job, comes here: once every run is
+    # finished there is nothing left to adopt, and the sources are not read again.)
+    if plan["reuse"] and any(not os.path.exists(os.path.join(out, "train", r, "done.json")) for r in plan["runs"]):
+        adopt(plan, out, bin_, plan["reuse"], log=lambda m: print(m, file=sys.stderr))
     return plan
 
 
