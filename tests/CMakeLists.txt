@@ -25,7 +25,7 @@ endforeach()
 # The --quick path of the Table II pipeline (training, 12 evals, report, figures, resume).
 add_test(NAME reproduce_table2_quick
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_quick.sh ${CMAKE_BINARY_DIR}/reproduce_quick)
-set_tests_properties(reproduce_table2_quick PROPERTIES TIMEOUT 600 LABELS workflow
+set_tests_properties(reproduce_table2_quick PROPERTIES TIMEOUT 600 LABELS workflow COST 400
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
 # The Snakemake workflow killed (SIGKILL to its process group) at a random moment inside
@@ -33,7 +33,7 @@ set_tests_properties(reproduce_table2_quick PROPERTIES TIMEOUT 600 LABELS workfl
 # HUAUV_KILL_SEED=N in the environment reproduces a draw.
 add_test(NAME workflow_kill_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/kill_resume.sh ${CMAKE_BINARY_DIR}/workflow_kill_resume)
-set_tests_properties(workflow_kill_resume PROPERTIES TIMEOUT 300 LABELS workflow
+set_tests_properties(workflow_kill_resume PROPERTIES TIMEOUT 300 LABELS workflow COST 300
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
 # Sweep specs: expansion (names, overrides, manifest) and errors (exit 2 naming file and key).
@@ -71,7 +71,7 @@ set_tests_properties(config_layout_equivalence PROPERTIES TIMEOUT 60)
 # to alter results, and say so in the commit).
 add_test(NAME golden_bit_identity
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/regress.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/golden)
-set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300)
+set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300 COST 400)
 
 # lib/common/fewseed_stats against scipy.stats: a helper prints the C++ answers as JSON and
 # tests/fewseed_stats_check.py compares them; scripts/plot_seeds.py on a small generated CSV.
@@ -86,11 +86,13 @@ set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
 
 # profiles/slurm on a private one-node SLURM (scripts/slurm_local.sh): resources, the time-limit
 # signal, retries and resume, and a clean shutdown by PID. Needs root and `install_deps.sh --slurm`;
-# skipped (77) when not root. About 2-3 min, mostly the 1-minute SLURM time limit of the long job.
+# skipped (77) when not root. About 4 min: the long job under its 1-minute SLURM limit, and the
+# --quick Table II workflow through profiles/slurm against a local run (alongside).
 add_test(NAME slurm_profile_local_cluster
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh ${CMAKE_BINARY_DIR}/slurm_test)
-set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 600 LABELS slurm
-                     SKIP_RETURN_CODE 77)
+# COST: the longest tests start first, so that ctest -j2 overlaps them with the short ones.
+set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 600 LABELS slurm COST 1000
+                     SKIP_RETURN_CODE 77 ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
 # The Python module's tests (pytest, tests/python/).
 if(HUAUV_PYTHON)
