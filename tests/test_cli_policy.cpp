@@ -259,7 +259,8 @@ TEST(PolicyFile, ExportRestoresTheNamedTestsOfAnOldConfig) {
   in.close();
   ASSERT_EQ(old.find("air_water"), std::string::npos) << old;
   std::ofstream(dir / "config.yaml") << old;
-  ASSERT_TRUE(parse_stored_config(old, "old").scenario.tests.at(0).target == scenario_env1().tests.at(0).target);
+  // Read back, it has env 2's tests, not the default scenario's (env 1's).
+  ASSERT_TRUE(parse_stored_config(old, "old").scenario.tests.at(0).target == scenario_env2().tests.at(0).target);
   const fs::path pol = tmp("env2.policy");
   r = run("export-policy " + (dir / "checkpoint.bin").string() + " --out " + pol.string());
   ASSERT_EQ(r.rc, 0) << r.out;

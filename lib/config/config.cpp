@@ -1172,10 +1172,44 @@ ExperimentConfig parse_config(const std::string& text, const std::string& source
   return resolve_tree(t, source, false);
 }
 
+// A config stored before scenarios had named tests has no scenario.tests, and the tree would keep
+// the default scenario's (env 1's) whatever the stored scenario: `--test` on an old env-2 run
+// would fly env 1's pairs. Such a scenario gets the tests of the built-in scenario of its name
+// (same riser count), or none.
+namespace {
+void restore_stored_tests(Tree& t, const std::string& text, const std::string& source) {
+  const YAML::Node stored = load_yaml(text, source);
+  if (!stored.IsMap() || !stored["scenario"] || !stored["scenario"].IsMap() || stored["scenario"]["tests"]) return;
+  YAML::Node scen = t.root["scenario"];
+  scen.remove("tests");
+  erase_below(t.origins, "scenario.tests");
+  const YAML::Node name = stored["scenario"]["name"];
+  const std::string n = name && name.IsScalar() ? name.Scalar() : "";
+  if (n != "env1" && n != "env2") return;
+  const Scenario builtin = builtin_scenario(n);
+  const YAML::Node risers = scen["risers"];
+  if ((risers && risers.IsSequence() ? risers.size() : 0) != builtin.risers.size()) return;
+  const auto point = [](const Vec3d& p) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (double x : p) seq.push_back(shortest(x));
+    return seq;
+  };
+  YAML::Node tests(YAML::NodeType::Map);
+  for (const ScenarioTest& st : builtin.tests) {
+    tests[st.name]["start"] = point(st.start);
+    tests[st.name]["target"] = point(st.target);
+  }
+  scen["tests"] = tests;
+  t.origins["scenario.tests"] =
+      Origin{source + ", named tests of the built-in " + n, source, YAML::Mark::null_mark(), 0, false};
+}
+}  // namespace
+
 ExperimentConfig parse_stored_config(const std::string& text, const std::string& source) {
   Tree t = start_tree();
   std::vector<std::filesystem::path> stack;
   compose_text(t, text, Where{source, source, ".", true}, stack);
+  restore_stored_tests(t, text, source);
   return resolve_tree(t, source, true);
 }
 
@@ -1184,6 +1218,7 @@ ResolvedConfig resolve_stored_config(const std::string& text, const std::string&
   Tree t = start_tree();
   std::vector<std::filesystem::path> stack;
   compose_text(t, text, Where{source, source, ".", true}, stack);
+  restore_stored_tests(t, text, source);
   for (const ConfigOverride& o : overrides) apply_override(t, o);
   ResolvedConfig r;
   r.source = source;

@@ -100,26 +100,6 @@ std::string default_config_path(const std::string& checkpoint) {
   return (dir / "config.yaml").string();
 }
 
-// A config.yaml written before scenarios had named tests (no scenario.tests) reads back with
-// the default scenario's (env 1's) tests whatever its scenario, so `--test` on env 2 would fly
-// env 1's pairs. Such a config gets the tests of the built-in scenario of its name when its
-// start and target are one of that scenario's tests, and none otherwise.
-void restore_named_tests(ExperimentConfig& cfg, const std::string& text) {
-  const YAML::Node root = YAML::Load(text);
-  if (!root["scenario"] || !root["scenario"].IsMap() || root["scenario"]["tests"]) return;
-  Scenario builtin;
-  if (cfg.scenario.name == "env1") builtin = scenario_env1();
-  else if (cfg.scenario.name == "env2") builtin = scenario_env2();
-  cfg.scenario.tests.clear();
-  cfg.scenario.test.clear();
-  if (builtin.risers.size() != cfg.scenario.risers.size()) return;
-  for (const ScenarioTest& t : builtin.tests)
-    if (t.start == cfg.scenario.start && t.target == cfg.scenario.target) {
-      cfg.scenario.tests = builtin.tests;
-      cfg.scenario.test = t.name;
-    }
-}
-
 struct InterfaceKey {
   std::string key;
   std::function<std::string(const ExperimentConfig&)> value;
@@ -269,7 +249,6 @@ PolicyFile policy_from_checkpoint(const std::string& checkpoint, const std::stri
   std::stringstream text;
   text << in.rdbuf();
   ExperimentConfig cfg = parse_stored_config(text.str(), config_path);
-  restore_named_tests(cfg, text.str());
   if (cfg.method == Method::lee) throw ConfigError(config_path + ": method lee has no policy network");
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
   TrainLoopState loop;
