@@ -27,7 +27,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 huauv_module(sim DEPS huauv_config PkgConfig::ODE Eigen3::Eigen)
 huauv_module(control DEPS huauv_sim)
 huauv_module(env DEPS huauv_control)
-huauv_module(rl DEPS huauv_config Eigen3::Eigen)
+huauv_module(rl DEPS huauv_config Eigen3::Eigen Threads::Threads)
 huauv_module(io DEPS huauv_config hdf5::hdf5_cpp hdf5::hdf5)
 huauv_module(experiment DEPS huauv_env huauv_rl huauv_io spdlog::spdlog Threads::Threads)
 target_compile_definitions(huauv_experiment PRIVATE HUAUV_VERSION="${PROJECT_VERSION}")

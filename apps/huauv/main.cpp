@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
   eval->add_option("--checkpoint", eval_ckpt, "trained agent checkpoint (ddpg, sac, td3)");
   eval->add_flag("--no-trajectories", eval_no_traj, "skip per-step trajectories");
   eval->add_option("--set", sets, set_help)->allow_extra_args(false);
+  std::optional<std::string> eval_threads;
+  eval->add_option("--threads", eval_threads, "threads of the update arithmetic (compute.threads, default 1)");
 
   // --- train
   auto* train = app.add_subcommand("train", "Train a DDPG, SAC or TD3 agent (docs/model.md §5 protocol)");
@@ -112,6 +114,10 @@ int main(int argc, char** argv) {
                     "also keep OUT/checkpoints/epNNNNN.bin every N episodes, 0 = none "
                     "(train.keep_checkpoints_every); an output option, so a resume may change it");
   train->add_option("--set", sets, set_help)->allow_extra_args(false);
+  std::optional<std::string> train_threads;
+  train->add_option("--threads", train_threads,
+                    "threads of the update arithmetic (compute.threads, default 1); results are "
+                    "the same for every count, so a resume may change it");
 
   // --- config show
   auto* config = app.add_subcommand("config", "Config utilities");
@@ -132,6 +138,8 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", bench_json, "print JSON");
   bench->add_option("--seconds", bench_seconds, "time per measurement, in (0, 3600]");
   bench->add_option("--set", sets, set_help)->allow_extra_args(false);
+  std::optional<std::string> bench_threads;
+  bench->add_option("--threads", bench_threads, "threads of the updates and the GEMM (compute.threads, default 1)");
 
   // --- report
   auto* report = app.add_subcommand("report", "Write Table II (md, csv) and provenance from a run directory");
@@ -161,6 +169,7 @@ int main(int argc, char** argv) {
       ov.option("--test", eval_test, "scenario.test");
       ov.point("--start", eval_start, "scenario.start");
       ov.point("--target", eval_target, "scenario.target");
+      ov.option("--threads", eval_threads, "compute.threads");
       const auto c = load(eval_config, ov.list);
       huauv::EvalCommand cmd;
       cmd.trials = c.cfg.eval.trials;
@@ -175,6 +184,7 @@ int main(int argc, char** argv) {
       ov.option("--episodes", train_episodes, "train.episodes");
       ov.option("--seed", train_seed, "seed");
       ov.option("--keep-checkpoints-every", train_keep_every, "train.keep_checkpoints_every");
+      ov.option("--threads", train_threads, "compute.threads");
       const auto c = load(train_config, ov.list);
       huauv::TrainCommand cmd;
       cmd.episodes = c.cfg.train.episodes;
@@ -187,6 +197,7 @@ int main(int argc, char** argv) {
     if (*report) return huauv::run_report_command(report_dir, std::cout);
     if (*bench) {
       const double seconds = parse_seconds(bench_seconds);
+      ov.option("--threads", bench_threads, "compute.threads");
       const auto c = load(bench_config, ov.list);
       return huauv::run_bench_command(c, seconds, bench_json, std::cout);
     }

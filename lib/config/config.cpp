@@ -609,6 +609,10 @@ void fields(V& v, EvalParams& p) {
   v("continue_training", p.continue_training);
   v("restart_alpha", p.restart_alpha, Range{0, 1e3});
 }
+template <class V>
+void fields(V& v, ComputeParams& p) {
+  v("threads", p.threads, Range{1, 256});
+}
 // Top level, except `scenario`, which is handled separately (name or mapping with overrides).
 template <class V>
 void top_fields(V& v, ExperimentConfig& c) {
@@ -625,6 +629,8 @@ void top_fields(V& v, ExperimentConfig& c) {
   v.section("agent", c.agent);
   v.section("train", c.train);
   v.section("eval", c.eval);
+  // Read, never written: results do not depend on it (params.hpp, ComputeParams).
+  if constexpr (std::is_same_v<V, Parser>) v.section("compute", c.compute);
 }
 
 template <class S>

@@ -278,6 +278,13 @@ struct EvalParams {
   double restart_alpha = 1.0;
 };
 
+// How to run, not what: no part of an experiment's identity. Parsed and checked like any key,
+// but never dumped (config show, the stored config, a checkpoint's identity), because results
+// are bit-identical for every value (rl/gemm.hpp).
+struct ComputeParams {
+  int threads = 1;  // threads of the update arithmetic (--threads)
+};
+
 // Built-in scenarios (docs/model.md §1), parsed from the compiled-in configs/scenarios/env{1,2}.yaml.
 Scenario scenario_env1();
 Scenario scenario_env2();
@@ -297,6 +304,7 @@ struct ExperimentConfig {
   AgentParams agent;
   TrainParams train;
   EvalParams eval;
+  ComputeParams compute;
 };
 
 // The per-method defaults of the agent keys a config leaves out (docs/model.md §6): DDPG tau 0.001 and

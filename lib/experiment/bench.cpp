@@ -50,6 +50,7 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
   for (auto& x : A) x = static_cast<float>(rng.uniform(-1, 1));
   for (auto& x : B) x = static_cast<float>(rng.uniform(-1, 1));
   rl::GemmScratch scratch;
+  scratch.set_threads(cfg.compute.threads);
   const double gemm_s = time_per_call(seconds * 0.5, 20, [&] {
     rl::gemm(rl::Op::N, rl::Op::N, M, N, K, A.data(), M, B.data(), K, C.data(), M, false, scratch);
   });
@@ -62,6 +63,7 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
   for (int i = 0; i < 3; ++i) {
     AgentParams p = cfg.agent;
     auto agent = rl::make_agent(ms[i], p, kObsDim, kActDim, 7);
+    agent->set_threads(cfg.compute.threads);
     std::vector<float> s(kObsDim), s2(kObsDim), a(kActDim);
     const int fill = std::max(p.warmup + 1, p.batch_size) + 16;
     for (int k = 0; k < fill; ++k) {
@@ -111,9 +113,9 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
     }
     std::snprintf(buf, sizeof buf,
                   "  \"gemm_gflops\": %.3f,\n  \"gemm_kernel\": \"%s\",\n  \"actor_infer_us\": %.3f,\n"
-                  "  \"env_steps_per_s\": %.1f,\n  \"realtime_factor\": %.1f,\n  \"batch_size\": %d,\n",
+                  "  \"env_steps_per_s\": %.1f,\n  \"realtime_factor\": %.1f,\n  \"batch_size\": %d,\n  \"threads\": %d,\n",
                   gemm_gflops, rl::gemm_uses_avx512() ? "avx512" : "eigen", infer_us, env_sps, realtime,
-                  cfg.agent.batch_size);
+                  cfg.agent.batch_size, cfg.compute.threads);
     out << buf;
     auto dims = [](const std::vector<int>& v) {
       std::string s = "[";
@@ -123,9 +125,10 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
     out << "  \"actor_hidden\": " << dims(cfg.agent.actor_hidden) << ",\n  \"critic_hidden\": " << dims(cfg.agent.critic_hidden)
         << "\n}\n";
   } else {
-    std::snprintf(buf, sizeof buf, "networks: actor %zu x %d, critic %zu x %d, batch %d\n", cfg.agent.actor_hidden.size(),
+    std::snprintf(buf, sizeof buf, "networks: actor %zu x %d, critic %zu x %d, batch %d, threads %d\n", cfg.agent.actor_hidden.size(),
                   cfg.agent.actor_hidden.empty() ? 0 : cfg.agent.actor_hidden[0], cfg.agent.critic_hidden.size(),
-                  cfg.agent.critic_hidden.empty() ? 0 : cfg.agent.critic_hidden[0], cfg.agent.batch_size);
+                  cfg.agent.critic_hidden.empty() ? 0 : cfg.agent.critic_hidden[0], cfg.agent.batch_size,
+                  cfg.compute.threads);
     out << buf;
     out << "method   ms/update   GFLOP/update   GFLOP/s   of GEMM roofline\n";
     for (const auto& m : methods) {
@@ -134,7 +137,7 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
       out << buf;
     }
     std::snprintf(buf, sizeof buf,
-                  "GEMM 512x512 * 512x256 float (%s): %.1f GFLOP/s\nactor inference (batch 1): %.2f us\n"
+                  "GEMM 512x512 * 512x256 float (%s, same threads): %.1f GFLOP/s\nactor inference (batch 1): %.2f us\n"
                   "env steps/s (random policy, one thread): %.0f  (%.0fx real time at %.2f s per step)\n",
                   rl::gemm_uses_avx512() ? "avx512 kernel" : "eigen", gemm_gflops, infer_us, env_sps, realtime,
                   cfg.task.step_duration);

@@ -44,6 +44,7 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
                        " needs --checkpoint PATH (a checkpoint.bin written by `huauv train`)");
     agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
     load_agent_from_checkpoint(cmd.checkpoint, *agent);
+    agent->set_threads(cfg.compute.threads);
     policy = [a = agent.get(), explore = cfg.eval.explore](const Observation& o) {
       float act[kActDim];
       a->act(o.data(), act, explore);

@@ -21,6 +21,7 @@ ContinuedTrainingTest::ContinuedTrainingTest(const ExperimentConfig& cfg, const 
       noise_sigma_(cfg.eval.noise_sigma),
       agent_(rl::make_agent(cfg.method, restart_params(cfg, trained), kObsDim, kActDim, Rng::derive(seed, kRestartStream))) {
   agent_->load_networks_from(trained);
+  agent_->set_threads(cfg.compute.threads);
 }
 
 void ContinuedTrainingTest::attach(EvalOptions& opt) {

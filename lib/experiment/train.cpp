@@ -195,6 +195,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   const CheckpointCadence cadence(paths, cfg.train, config_identity(cfg));
 
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, 1));
+  agent->set_threads(cfg.compute.threads);  // not in config_identity: results are the same
   const std::optional<YMirror> mirror = cfg.agent.mirror_augmentation ? std::optional<YMirror>(cfg) : std::nullopt;
   TrainLoopState loop;
   // Before anything in DIR is read or written, and released after train.h5 is closed (declared

@@ -47,6 +47,9 @@ class Agent {
   // std::invalid_argument if `trained` is another method or its networks differ in shape.
   virtual void load_networks_from(const Agent& trained) = 0;
   virtual Method method() const = 0;
+  // Runs the update arithmetic (the networks' GEMMs) on `threads` threads (>= 1; default 1).
+  // Results are bit-identical for every count (rl/gemm.hpp), so it is no part of a checkpoint.
+  virtual void set_threads(int threads) = 0;
   virtual double alpha() const { return 0.0; }
 };
 

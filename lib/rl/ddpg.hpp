@@ -34,6 +34,8 @@ class DdpgLearner {
 
   int obs_dim() const { return obs_dim_; }
   int act_dim() const { return act_dim_; }
+  // The GEMMs' threads (GemmScratch::set_threads): results are the same for every count.
+  void set_threads(int threads) { scratch_->set_threads(threads); }
 
   Mlp<T> actor, critic, actor_target, critic_target;
 
@@ -65,6 +67,7 @@ class Ddpg final : public Agent {
   void load(ByteReader& r) override;
   void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::ddpg; }
+  void set_threads(int threads) override { nets_->set_threads(threads); }
 
   const DdpgLearner<float>& learner() const { return *nets_; }
   DdpgLearner<float>& learner() { return *nets_; }

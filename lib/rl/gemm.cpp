@@ -4,11 +4,14 @@
 
 #include "rl/gemm.hpp"
 
+#include "rl/thread_pool.hpp"
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <stdexcept>
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -330,6 +333,51 @@ void gemm_avx512(Op ta, Op tb, int m, int n, int k, const float* A, int lda, con
   }
 }
 
+// Products below this many FLOPs stay on one thread (a dispatch costs microseconds).
+constexpr double kParallelFlops = 1e6;
+// Chunks per thread: more chunks let the running threads absorb one that is not scheduled
+// (a shared machine), at the price of packing the shared operand once more per chunk.
+constexpr int kChunksPerThread = 2;
+
+// gemm_avx512 on s.threads() threads: C split into chunks of whole micro-panels of rows (kMR)
+// or of columns (kNR), whichever gives the shorter critical path (ties: the longer dimension,
+// which packs less twice). Each chunk is the same blocked loop over the full k with the same
+// kc blocks (block_size(k) depends on k only), so every element is bit-identical to one thread
+// whichever thread runs it.
+void gemm_avx512_threads(Op ta, Op tb, int m, int n, int k, const float* A, int lda, const float* B,
+                         int ldb, float* C, int ldc, bool accumulate, GemmScratch& s) {
+  const int t = s.threads();
+  if (t > 1 && 2.0 * m * n * k >= kParallelFlops) {
+    const int mp = (m + kMR - 1) / kMR, np = (n + kNR - 1) / kNR;
+    const int want = t * kChunksPerThread;
+    const int chunks_m = std::min(want, mp), chunks_n = std::min(want, np);
+    // critical path: the panels of the largest chunks, ceil(chunks / t) after each other
+    auto path = [t](int panels, int chunks) { return static_cast<long>((panels + chunks - 1) / chunks) * ((chunks + t - 1) / t); };
+    const long work_m = path(mp, chunks_m) * kMR * np * kNR;
+    const long work_n = path(np, chunks_n) * kNR * mp * kMR;
+    const bool split_m = work_m < work_n || (work_m == work_n && m >= n);
+    const int chunks = split_m ? chunks_m : chunks_n;
+    if (chunks > 1) {
+      const std::size_t la = static_cast<std::size_t>(lda), lb = static_cast<std::size_t>(ldb);
+      const std::size_t lc = static_cast<std::size_t>(ldc);
+      auto chunk = [&](int c, int slot) {
+        if (split_m) {
+          const int i0 = mp * c / chunks * kMR, i1 = std::min(m, mp * (c + 1) / chunks * kMR);
+          const float* a = A + (ta == Op::N ? static_cast<std::size_t>(i0) : i0 * la);
+          gemm_avx512(ta, tb, i1 - i0, n, k, a, lda, B, ldb, C + i0, ldc, accumulate, s.part(slot));
+        } else {
+          const int j0 = np * c / chunks * kNR, j1 = std::min(n, np * (c + 1) / chunks * kNR);
+          const float* b = B + (tb == Op::N ? j0 * lb : static_cast<std::size_t>(j0));
+          gemm_avx512(ta, tb, m, j1 - j0, k, A, lda, b, ldb, C + j0 * lc, ldc, accumulate, s.part(slot));
+        }
+      };
+      s.pool().run(chunks, chunk);
+      return;
+    }
+  }
+  gemm_avx512(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, s);
+}
+
 #endif  // HUAUV_GEMM_AVX512
 
 }  // namespace
@@ -347,8 +395,21 @@ GemmScratch::GemmScratch() {
 }
 
 GemmScratch::~GemmScratch() {
+  pool_.reset();  // joins the workers before their buffers go
   std::free(a_);
   std::free(b_);
+}
+
+void GemmScratch::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("GemmScratch::set_threads: threads must be at least 1");
+  if (threads == this->threads()) return;
+  pool_.reset();
+  parts_.clear();
+#if HUAUV_GEMM_AVX512
+  if (threads == 1) return;
+  for (int p = 1; p < threads; ++p) parts_.push_back(std::make_unique<GemmScratch>());
+  pool_ = std::make_unique<ThreadPool>(threads);
+#endif
 }
 
 bool gemm_uses_avx512() {
@@ -378,7 +439,7 @@ void gemm(Op ta, Op tb, int m, int n, int k, const float* A, int lda, const floa
   } else if (m <= kSmallM && tb == Op::T && m * n <= kMC * kKC) {
     gemm_small_m_axpy(ta, m, n, k, A, lda, B, ldb, C, ldc, accumulate, scratch);
   } else {
-    gemm_avx512(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, scratch);
+    gemm_avx512_threads(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, scratch);
   }
 #else
   (void)scratch;

@@ -6,16 +6,22 @@
 // double: Eigen (used by the gradient-check tests only).
 //
 // Results are deterministic for a given binary and shape: the k-summation order depends only on
-// (m, n, k), never on timing or threads.
+// (m, n, k), never on timing or threads. With GemmScratch::set_threads(N) the large float
+// products run on N threads, each computing a block of whole rows or columns of C (never a
+// share of k), so every element is summed in the same order: bit-identical for every N.
 #pragma once
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 namespace huauv::rl {
 
 enum class Op { N, T };  // op(X) = X or X^T
 
-// Packing buffers for one thread. Cheap to keep one per agent; not thread-safe to share.
+class ThreadPool;
+
+// Packing buffers for one thread, and optionally a team of threads for the large products (with
+// their own buffers). Cheap to keep one per agent; not thread-safe to share.
 class GemmScratch {
  public:
   GemmScratch();
@@ -25,9 +31,19 @@ class GemmScratch {
   float* a() { return a_; }
   float* b() { return b_; }
 
+  // threads >= 1 (1: the calling thread only, no pool). Without AVX-512 the products stay on
+  // the calling thread (Eigen's blocking would change the rounding with the split).
+  void set_threads(int threads);
+  int threads() const { return static_cast<int>(parts_.size()) + 1; }
+  ThreadPool& pool() { return *pool_; }
+  // Buffers of thread slot p of the pool (0, the calling thread: these).
+  GemmScratch& part(int p) { return p == 0 ? *this : *parts_[static_cast<std::size_t>(p - 1)]; }
+
  private:
   float* a_ = nullptr;
   float* b_ = nullptr;
+  std::unique_ptr<ThreadPool> pool_;
+  std::vector<std::unique_ptr<GemmScratch>> parts_;
 };
 
 // C[m x n] (leading dimension ldc) = op(A)[m x k] * op(B)[k x n]  (+ C when accumulate).

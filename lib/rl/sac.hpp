@@ -42,6 +42,8 @@ class SacLearner {
 
   int obs_dim() const { return obs_dim_; }
   int act_dim() const { return act_dim_; }
+  // The GEMMs' threads (GemmScratch::set_threads): results are the same for every count.
+  void set_threads(int threads) { scratch_->set_threads(threads); }
 
   Mlp<T> actor, q1, q2, q1_target, q2_target;
 
@@ -75,6 +77,7 @@ class Sac final : public Agent {
   void load(ByteReader& r) override;
   void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::sac; }
+  void set_threads(int threads) override { nets_->set_threads(threads); }
   double alpha() const override;
 
   const SacLearner<float>& learner() const { return *nets_; }

@@ -32,6 +32,8 @@ class Td3Learner {
 
   int obs_dim() const { return obs_dim_; }
   int act_dim() const { return act_dim_; }
+  // The GEMMs' threads (GemmScratch::set_threads): results are the same for every count.
+  void set_threads(int threads) { scratch_->set_threads(threads); }
 
   Mlp<T> actor, q1, q2, actor_target, q1_target, q2_target;
 
@@ -63,6 +65,7 @@ class Td3 final : public Agent {
   void load(ByteReader& r) override;
   void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::td3; }
+  void set_threads(int threads) override { nets_->set_threads(threads); }
 
   const Td3Learner<float>& learner() const { return *nets_; }
   Td3Learner<float>& learner() { return *nets_; }
