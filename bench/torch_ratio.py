@@ -20,7 +20,8 @@ The roofline is the faster of the two GEMMs at the same thread count, measured i
 round; "of roofline" is huauv's FLOPs per update / time / that GEMM rate.
 
 Refuses to run unless torch's BLAS is OpenBLAS (the library loaded for sgemm, and its
-openblas_get_config()); OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE must not be set.
+openblas_get_config()). OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are removed from the environment
+before torch loads, so OpenBLAS picks its kernels for this CPU itself (the table says which).
 """
 import argparse, ctypes, json, os, statistics, subprocess, sys, time
 
@@ -152,9 +153,7 @@ def main():
     ap.add_argument("--seconds", type=float, default=1.0, help="time per measurement")
     ap.add_argument("--threads", default="1,2")
     args = ap.parse_args()
-    for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"):
-        if k in os.environ:
-            sys.exit(f"torch_ratio: unset {k}: the comparison is against OpenBLAS as it configures itself")
+    removed = [f"{k}={os.environ.pop(k)}" for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE") if k in os.environ]
     threads = [int(x) for x in args.threads.split(",")]
 
     import yaml
@@ -191,6 +190,8 @@ def main():
     print(f"SAC update, {args.config}: actor/critics {agent['actor_hidden']}, batch {agent['batch_size']}, "
           f"{gflop:.3f} GFLOP per update (huauv's count)")
     print(f"torch {torch.__version__}; BLAS {blas_config} ({blas_path}); huauv {sh([args.bin, '--version']).strip()}")
+    if removed:
+        print(f"removed from the environment before loading torch: {' '.join(removed)}")
     print(f"{args.rounds} interleaved rounds, {args.seconds} s per measurement; medians [min, max]")
     print(f"load before: {load_before}\nload after:  {load_after}")
     print()

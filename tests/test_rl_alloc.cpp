@@ -64,15 +64,19 @@ namespace {
 
 class NoAlloc : public ::testing::TestWithParam<Method> {};
 
-TEST_P(NoAlloc, UpdateAndActDoNotAllocate) {
+// threads > 1: the GEMMs also go through the agent's thread pool (rl/thread_pool.hpp).
+void expect_no_alloc(Method m, int threads) {
 #ifndef HUAUV_COUNT_ALLOCS
+  (void)m;
+  (void)threads;
   GTEST_SKIP() << "malloc interposition needs glibc";
 #else
   AgentParams p;  // paper sizes, so the GEMM takes its blocked paths
   p.buffer_size = 3000;
   p.warmup = 300;
   const int obs = 26, act = 3;
-  auto agent = make_agent(GetParam(), p, obs, act, 3);
+  auto agent = make_agent(m, p, obs, act, 3);
+  agent->set_threads(threads);
   Rng rng(1);
   std::vector<float> s(obs), a(act), s2(obs);
   auto step = [&] {
@@ -105,6 +109,9 @@ TEST_P(NoAlloc, UpdateAndActDoNotAllocate) {
   EXPECT_EQ(g_allocs.load(), 0) << "heap allocations during act/store/update/end_episode";
 #endif
 }
+
+TEST_P(NoAlloc, UpdateAndActDoNotAllocate) { expect_no_alloc(GetParam(), 1); }
+TEST_P(NoAlloc, UpdateAndActOnTwoThreadsDoNotAllocate) { expect_no_alloc(GetParam(), 2); }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, NoAlloc, ::testing::Values(Method::ddpg, Method::sac, Method::td3),
                          [](const auto& info) { return std::string(method_name(info.param)); });
