@@ -10,8 +10,9 @@ Each round runs, in an order that alternates between rounds:
   - PyTorch's SAC update on the same networks and batch at torch.set_num_threads(1) and (2), with
     OpenBLAS's own thread count set to match (openblas_set_num_threads), and torch.mm on the
     same GEMM shape (OpenBLAS's sgemm).
-It prints one table of medians over the rounds (min and max in brackets) and the machine load
-(`uptime`) before and after. The PyTorch update is the best CPU form of CleanRL's SAC that we
+It prints one table of medians over the rounds (min and max in brackets), the machine load
+(`uptime`) before and after, and the CPUs each side obtained (CPU time / wall time of its
+measurement; spinning threads count): on a busy machine a second thread finds no free core. The PyTorch update is the best CPU form of CleanRL's SAC that we
 know: the twin critics' parameters are frozen during the policy step (Spinning Up), targets run
 under no_grad, Adam uses foreach, grads are set to None. huauv's policy step backpropagates each
 sample through the one critic its min picked (fewer FLOPs than torch, same gradient).
@@ -23,7 +24,7 @@ Refuses to run unless torch's BLAS is OpenBLAS (the library loaded for sgemm, an
 openblas_get_config()). OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are removed from the environment
 before torch loads, so OpenBLAS picks its kernels for this CPU itself (the table says which).
 """
-import argparse, ctypes, json, os, statistics, subprocess, sys, time
+import argparse, ctypes, json, os, resource, statistics, subprocess, sys, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OBS, ACT = 26, 3
@@ -173,17 +174,23 @@ def main():
         if rnd % 2:
             order.reverse()
         for who, t in order:
+            # CPUs obtained: CPU time / wall time of the measurement (spinning threads count)
+            ru = resource.RUSAGE_CHILDREN if who == "huauv" else resource.RUSAGE_SELF
+            r0, w0 = resource.getrusage(ru), time.perf_counter()
             if who == "huauv":
                 j = json.loads(sh([args.bin, "bench", args.config, "--json", "--threads", str(t),
                                    "--seconds", str(args.seconds)]))
                 gflop = j["sac"]["gflop_per_update"]
-                res.setdefault((who, t), []).append((j["sac"]["update_ms"], j["gemm_gflops"]))
+                row = [j["sac"]["update_ms"], j["gemm_gflops"]]
             else:
                 torch.set_num_threads(t)
                 set_blas_threads(t)
                 ms = per_call(net.update, args.seconds, 5) * 1e3
                 g = per_call(lambda: torch.mm(A, B, out=C), args.seconds * 0.5, 20)
-                res.setdefault((who, t), []).append((ms, 2.0 * M * N * K / g * 1e-9))
+                row = [ms, 2.0 * M * N * K / g * 1e-9]
+            r1, w1 = resource.getrusage(ru), time.perf_counter()
+            cpu = (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime)
+            res.setdefault((who, t), []).append(row + [cpu / (w1 - w0)])
     load_after = sh(["uptime"]).strip()
 
     med = lambda xs: statistics.median(xs)
@@ -196,18 +203,19 @@ def main():
     print(f"load before: {load_before}\nload after:  {load_after}")
     print()
     print("| threads | huauv ms/update | torch ms/update | torch / huauv | huauv GEMM GFLOP/s | OpenBLAS GEMM GFLOP/s "
-          "| huauv GFLOP/s | of roofline |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| huauv GFLOP/s | of roofline | CPUs obtained huauv / torch |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for t in threads:
         h, p = res[("huauv", t)], res[("torch", t)]
         hm, pm = [x[0] for x in h], [x[0] for x in p]
         hg, pg = [x[1] for x in h], [x[1] for x in p]
         # roofline per round: the faster GEMM of that round
-        roof = [gflop / (ms * 1e-3) / max(a, b) for (ms, a), (_, b) in zip(h, p)]
+        roof = [gflop / (x[0] * 1e-3) / max(x[1], y[1]) for x, y in zip(h, p)]
         rng = lambda xs, f="{:.1f}": f"{f.format(med(xs))} [{f.format(min(xs))}, {f.format(max(xs))}]"
         ratio = [b / a for a, b in zip(hm, pm)]
         print(f"| {t} | {rng(hm)} | {rng(pm)} | {rng(ratio, '{:.2f}')}x | {rng(hg, '{:.0f}')} | {rng(pg, '{:.0f}')} "
-              f"| {gflop / (med(hm) * 1e-3):.0f} | {rng([100 * x for x in roof], '{:.0f}')} % |")
+              f"| {gflop / (med(hm) * 1e-3):.0f} | {rng([100 * x for x in roof], '{:.0f}')} % "
+              f"| {med([x[2] for x in h]):.2f} / {med([x[2] for x in p]):.2f} |")
     best_torch = min(med([x[0] for x in res[("torch", t)]]) for t in threads)
     print()
     for t in threads:
