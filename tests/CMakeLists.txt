@@ -62,6 +62,9 @@ set_tests_properties(fewseed_stats_scipy PROPERTIES TIMEOUT 120)
 add_test(NAME plot_seeds_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_seeds_check.py ${CMAKE_BINARY_DIR}/plot_seeds_check)
 set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
+# scripts/plot_success_map.py on two small env-2 Lee grids (`huauv eval --grid`).
+add_test(NAME plot_success_map_check
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_success_map_check.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/plot_success_map_check)
 
 # profiles/slurm on a private one-node SLURM (scripts/slurm_local.sh): resources, the time-limit
 # signal, retries and resume, and a clean shutdown by PID. Needs root and `install_deps.sh --slurm`;

@@ -96,6 +96,11 @@ int main(int argc, char** argv) {
   eval->add_option("--target", eval_target, "target X,Y,Z (scenario.target)");
   eval->add_option("--checkpoint", eval_ckpt, "trained agent checkpoint (ddpg, sac, td3)");
   eval->add_flag("--no-trajectories", eval_no_traj, "skip per-step trajectories");
+  std::optional<std::string> eval_grid;
+  eval->add_option("--grid", eval_grid,
+                   "fly a grid of start/target pairs over the tank (docs/usage.md); GRIDSPEC, optional: a YAML "
+                   "file or '{spacing: 2, trials: 3}'; writes grid.h5 unless --out")
+      ->expected(0, 1);
   eval->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- train
@@ -156,6 +161,10 @@ int main(int argc, char** argv) {
     if (*eval) {
       if (eval_test && (eval_start || eval_target))
         throw huauv::UsageError("--test " + *eval_test + ": cannot be combined with --start or --target (the test sets both)");
+      const bool grid = eval->count("--grid") > 0;
+      if (grid && (eval_test || eval_start || eval_target))
+        throw huauv::UsageError("--grid: cannot be combined with --test, --start or --target (the grid sets the "
+                                "poses; its keys air and water set the fixed ones)");
       ov.option("--trials", eval_trials, "eval.trials");
       ov.option("--seed", eval_seed, "seed");
       ov.option("--test", eval_test, "scenario.test");
@@ -165,7 +174,9 @@ int main(int argc, char** argv) {
       huauv::EvalCommand cmd;
       cmd.trials = c.cfg.eval.trials;
       cmd.seed = c.cfg.seed;
-      cmd.out = eval_out.empty() ? "eval.h5" : eval_out;
+      cmd.out = eval_out.empty() ? (grid ? "grid.h5" : "eval.h5") : eval_out;
+      if (grid) cmd.grid = eval_grid.value_or("");
+      cmd.trials_given = eval_trials.has_value();
       cmd.checkpoint = eval_ckpt;
       cmd.record_trajectories = !eval_no_traj;
       const int rc = huauv::run_eval_command(c, cmd, g_stop, std::cout);

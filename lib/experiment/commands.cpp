@@ -63,6 +63,15 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
       opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
     }
   }
+  if (cmd.grid) {
+    if (continued)
+      throw UsageError("--grid with eval.continue_training: the agent would learn from pair to pair, so each pair's "
+                       "result would depend on the grid's order; evaluate a fixed policy");
+    opt.seed = cmd.seed;
+    opt.out = cmd.out;
+    opt.checkpoint = cmd.checkpoint;
+    return run_grid_command(cfg, cmd, opt, policy, stop, out);
+  }
   opt.trials = cmd.trials;
   opt.seed = cmd.seed;
   opt.out = cmd.out;

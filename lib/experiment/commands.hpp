@@ -30,6 +30,10 @@ struct EvalCommand {
   std::string out = "eval.h5";
   std::string checkpoint;
   bool record_trajectories = true;
+  // --grid [GRIDSPEC] (experiment/eval_grid.hpp): fly a grid of start/target pairs instead of
+  // one; `trials` then sets the trials per pair only if trials_given (else the GRIDSPEC's).
+  std::optional<std::string> grid;
+  bool trials_given = false;
 };
 
 struct TrainCommand {
@@ -40,6 +44,9 @@ struct TrainCommand {
 };
 
 int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::atomic<bool>& stop, std::ostream& out);
+// The --grid part of run_eval_command, with the policy and its hooks built (commands_grid.cpp).
+int run_grid_command(const ExperimentConfig& cfg, const EvalCommand& cmd, EvalOptions opt, const Policy& policy,
+                     const std::atomic<bool>& stop, std::ostream& out);
 int run_train_command(const LoadedConfig& c, const TrainCommand& cmd, const std::atomic<bool>& stop, std::ostream& out);
 int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ostream& out);
 // Table II (table2.md, table2.csv) and provenance.md from RUN_DIR/eval/*.h5 and RUN_DIR/train/*.

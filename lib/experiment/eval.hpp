@@ -27,6 +27,9 @@ struct LearnerState {
 enum class PolicyKind { deterministic, explore, continued_training };
 const char* policy_kind_name(PolicyKind k);
 
+// Called after reset (step 0, zero action, zero reward) and after every env step.
+using StepObserver = std::function<void(const NavEnv&, int step, const Eigen::Vector3d& action, double reward)>;
+
 struct EvalOptions {
   int trials = 100;
   std::uint64_t seed = 0;
@@ -44,10 +47,9 @@ struct EvalOptions {
   std::function<void(const Observation&, const Eigen::Vector3d&, const StepResult&, const Observation&)> on_transition;
   // Read after every trial (empty: zeros).
   std::function<LearnerState()> learner_state;
+  // Sees every step of every trial, trials in order (read only: the results do not depend on it).
+  StepObserver on_step;
 };
-
-// Called after reset (step 0, zero action, zero reward) and after every env step.
-using StepObserver = std::function<void(const NavEnv&, int step, const Eigen::Vector3d& action, double reward)>;
 
 struct TrialResult {
   int success = 0;

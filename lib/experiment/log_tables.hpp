@@ -73,6 +73,70 @@ void fields(V& v, const TrajectoryRow& r) {
   v("reward", r.reward, "", "reward of this step");
 }
 
+// /pairs of `huauv eval --grid`: one row per start/target pair flown (experiment/eval_grid.hpp).
+struct GridPairRow {
+  std::int32_t pair = 0;
+  std::int32_t direction = 0;
+  std::array<double, 2> cell{};
+  std::array<double, 3> start{}, target{};
+  std::uint8_t start_medium = 0, target_medium = 0;
+  std::int32_t source = 0;
+  std::int32_t riser = -1;
+  std::int32_t riser_side = -1;
+  std::int32_t test = -1;
+  std::int32_t trials = 0, successes = 0;
+  double success_fraction = 0;
+  std::int32_t solved = 0;
+};
+template <class V>
+void fields(V& v, const GridPairRow& r) {
+  v("pair", r.pair, "", "pair index (its trials in /trials have this pair)");
+  v("direction", r.direction, "", "0 air_water (start in air, target under water), 1 water_air");
+  v("cell", r.cell, "m", "x, y of the map cell: the end of the pair that the grid varies");
+  v("start", r.start, "m", "start position, world ENU");
+  v("target", r.target, "m", "target position, world ENU");
+  v("start_medium", r.start_medium, "", "0 air (z > 0), 1 water");
+  v("target_medium", r.target_medium, "", "0 air (z > 0), 1 water");
+  v("source", r.source, "", "0 lattice, 1 riser side, 2 a named test's pose (off the lattice)");
+  v("riser", r.riser, "", "riser index for a riser-side cell, else -1");
+  v("riser_side", r.riser_side, "", "0 near, 1 far, 2 left, 3 right of the riser seen from the air pose; -1 none");
+  v("test", r.test, "", "index in the `tests` attribute of the named test with exactly these poses, else -1");
+  v("trials", r.trials, "", "trials flown (fewer than trials_per_pair only in an interrupted file)");
+  v("successes", r.successes, "", "trials that arrived");
+  v("success_fraction", r.success_fraction, "", "successes / trials");
+  v("solved", r.solved, "", "1 if every one of trials_per_pair trials arrived");
+}
+
+// /trials of `huauv eval --grid`: one row per trial of every pair, pairs one after another.
+struct GridTrialRow {
+  std::int32_t pair = 0;
+  std::int32_t trial = 0;
+  std::int64_t seed = 0;
+  std::int32_t success = 0;
+  std::int32_t outcome = 0;
+  std::int32_t collision_cause = 0;
+  double t_air = 0, t_under = 0;
+  std::int32_t steps = 0;
+  double final_distance = 0;
+  double min_distance = 0;
+  double min_range = 0;
+};
+template <class V>
+void fields(V& v, const GridTrialRow& r) {
+  v("pair", r.pair, "", "pair index in /pairs");
+  v("trial", r.trial, "", "trial index i within the pair");
+  v("seed", r.seed, "", "trial seed S + i (the same seeds for every pair, as in Table II)");
+  v("success", r.success, "", "1 if the target was reached");
+  v("outcome", r.outcome, "", "0 arrived, 1 collision, 2 time-out");
+  v("collision_cause", r.collision_cause, "", "0 none, 1 range < collision_range, 2 floor, 3 ceiling, 4 contact");
+  v("t_air", r.t_air, "s", "simulated time with z > 0");
+  v("t_under", r.t_under, "s", "simulated time with z <= 0");
+  v("steps", r.steps, "", "env steps (0.2 s each)");
+  v("final_distance", r.final_distance, "m", "distance to the target at the end");
+  v("min_distance", r.min_distance, "m", "closest approach to the target during the trial");
+  v("min_range", r.min_range, "m", "smallest range reading of the trial (0 = closer than range_min)");
+}
+
 // /episodes of `huauv train`: one row per episode (also handed to the progress callback).
 struct EpisodeRecord {
   int episode = 0;
