@@ -117,7 +117,8 @@ def plot(grids, out, title=None):
             if t >= 0:
                 ax.add_patch(patches.Circle((x, y), 0.32, fill=False, ec="blue", lw=2.0, zorder=4))
                 ax.annotate("Table II", (x, y), xytext=(0, 14), textcoords="offset points", ha="center",
-                            fontsize=7, color="blue", zorder=5)
+                            fontsize=7, color="blue", zorder=5,
+                            bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
         # The fixed end of the pairs: the air pose, or for vary=target and water -> air the water pose.
         fixed = first["water"] if (first["vary"] == "target" and d == 1) else first["air"]
         ax.plot(fixed[0], fixed[1], marker="^", ms=11, color="black", mec="white", zorder=6)

@@ -115,7 +115,9 @@ TEST(GridGeometry, Env2HasBothSidesOfEveryRiser) {
       // The far side is in the riser's shadow seen from the air pose (the straight line
       // crosses the riser); the near side is not.
       const double d = dist_to_segment(r.x, r.y, g.air[0], g.air[1], cell.x, cell.y);
-      if (cell.side == RiserSide::far) EXPECT_LT(d, r.radius);
+      if (cell.side == RiserSide::far) {
+        EXPECT_LT(d, r.radius);
+      }
       if (cell.side == RiserSide::near) {
         EXPECT_GT(d, r.radius);
         EXPECT_LT(std::hypot(cell.x - g.air[0], cell.y - g.air[1]), std::hypot(r.x - g.air[0], r.y - g.air[1]));
