@@ -4,6 +4,8 @@ fractions are those of the files, and it refuses a file that is not a complete g
 
 Usage: plot_success_map_check.py HUAUV OUT_DIR
 """
+import contextlib
+import io
 import os
 import subprocess
 import sys
@@ -15,6 +17,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCRIPT = os.path.join(ROOT, "scripts", "plot_success_map.py")
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import plot_seeds  # noqa: E402
+import plot_success_map  # noqa: E402
 
 huauv, out_dir = sys.argv[1], sys.argv[2]
 os.makedirs(out_dir, exist_ok=True)
@@ -53,18 +56,26 @@ for name in ("air_water", "water_air"):
     want = f"{name}: solved {100 * np.mean(vals):.1f} % of 26 pairs over 2 file(s)  95 % interval [{100 * lo:.1f}, {100 * hi:.1f}] %"
     assert line.startswith(want), (line, want)
 
-# Refused: an incomplete file, a file of another kind, and grids that differ.
+# Refused (in-process, to spare a matplotlib start each): an incomplete file, a file of
+# another kind, and grids that differ.
+def refused(args):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        rc = plot_success_map.main(args)
+    return rc, err.getvalue()
+
+
 with h5py.File(files[1], "r+") as f:
     f.attrs["complete"] = 0
-r = subprocess.run(["/usr/bin/python3", SCRIPT, files[1], "--out", out], capture_output=True, text=True)
-assert r.returncode == 2 and "incomplete" in r.stderr, r.stderr
+rc, err = refused([files[1], "--out", out])
+assert rc == 2 and "incomplete" in err, err
 other = os.path.join(out_dir, "eval.h5")
 subprocess.run([huauv, "eval", cfg, "--trials", "1", "--no-trajectories", "--out", other], check=True, capture_output=True)
-r = subprocess.run(["/usr/bin/python3", SCRIPT, other], capture_output=True, text=True)
-assert r.returncode == 2 and "not a `huauv eval --grid` file" in r.stderr, r.stderr
+rc, err = refused([other])
+assert rc == 2 and "not a `huauv eval --grid` file" in err, err
 coarse = os.path.join(out_dir, "coarse.h5")
 subprocess.run([huauv, "eval", cfg, "--out", coarse, "--grid", "{spacing: 4, trials: 1, riser_sides: false}"], check=True,
                capture_output=True)
-r = subprocess.run(["/usr/bin/python3", SCRIPT, files[0], coarse], capture_output=True, text=True)
-assert r.returncode == 2 and "pairs differ" in r.stderr, r.stderr
+rc, err = refused([files[0], coarse])
+assert rc == 2 and "pairs differ" in err, err
 print("plot_success_map_check: ok")

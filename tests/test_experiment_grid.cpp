@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -327,4 +328,43 @@ TEST(CliGrid, InterruptedGridIsMarkedIncomplete) {
   std::int64_t sum = 0;
   for (auto t : trials) sum += t;
   EXPECT_EQ(sum, f.rows("/trials/success"));
+}
+
+// The same for an agent (a 2-episode `quick` DDPG), deterministic and with eval.explore, whose
+// policy noise is seeded per trial: the grid hands run_eval the policy hooks of `huauv eval`.
+TEST(CliGrid, AgentTableTwoPairIsBitIdenticalToHuauvEval) {
+  const auto run_dir = tmp("quick");
+  const CmdResult t = run("train quick --episodes 2 --out " + run_dir.string());
+  ASSERT_EQ(t.rc, 0) << t.out;
+  const std::string ckpt = " --checkpoint " + (run_dir / "checkpoint.bin").string();
+  for (const std::string set : {"", " --set eval.explore=true"}) {
+    const auto grid = tmp("agent_grid.h5"), ev = tmp("agent_eval.h5");
+    CmdResult r = run("eval quick" + ckpt + set + " --seed 1000 --out " + grid.string() +
+                      " --grid '{spacing: 4, trials: 2, directions: [air_water]}'");
+    ASSERT_EQ(r.rc, 0) << r.out;
+    r = run("eval quick" + ckpt + set + " --seed 1000 --trials 2 --no-trajectories --out " + ev.string());
+    ASSERT_EQ(r.rc, 0) << r.out;
+    io::H5Reader f(grid.string()), e(ev.string());
+    EXPECT_EQ(f.get_attr_string("/", "policy"), set.empty() ? "deterministic" : "explore");
+    const auto test = f.read_i64("/pairs/test");
+    const auto it = std::find(test.begin(), test.end(), 0);  // air_water
+    ASSERT_NE(it, test.end());
+    const std::int64_t pair = it - test.begin();
+    const auto pair_of_trial = f.read_i64("/trials/pair");
+    const auto fd = f.read_f64("/trials/final_distance"), efd = e.read_f64("/eval/final_distance");
+    const auto steps = f.read_i64("/trials/steps"), esteps = e.read_i64("/eval/steps");
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < pair_of_trial.size(); ++i)
+      if (pair_of_trial[i] == pair) {
+        ASSERT_LT(k, 2u);
+        EXPECT_EQ(fd[i], efd[k]) << set;
+        EXPECT_EQ(steps[i], esteps[k]) << set;
+        ++k;
+      }
+    EXPECT_EQ(k, 2u);
+  }
+  // A learner that keeps training would make each pair depend on the ones before it.
+  const CmdResult c = run("eval quick" + ckpt + " --set eval.continue_training=true --grid");
+  EXPECT_EQ(c.rc, 2) << c.out;
+  EXPECT_NE(c.out.find("--grid with eval.continue_training"), std::string::npos) << c.out;
 }
