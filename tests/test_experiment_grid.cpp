@@ -85,6 +85,12 @@ TEST(GridGeometry, Env1DefaultIsTheFullLattice) {
     EXPECT_EQ(cell.x, std::round(cell.x));
     EXPECT_EQ(cell.y, std::round(cell.y));
   }
+  // At 0.1 m, 20 * 0.1 is not exactly 2.0: the Table II pairs must still be exactly its poses.
+  GridSpec fine;
+  fine.spacing = 0.1;
+  const Grid h = make_grid(c, fine);
+  EXPECT_EQ(h.cells.size(), 81u * 81u);  // |k| <= 40
+  check_invariants(c, h);
 }
 
 // env 2: a lattice cell within 0.6 + 0.85 = 1.45 m of a riser axis is left out; around (2, 2)
@@ -256,6 +262,13 @@ TEST(CliGrid, TableTwoPairsAreBitIdenticalToHuauvEval) {
   EXPECT_EQ(f.get_attr_int("/", "complete"), 1);
   EXPECT_EQ(f.get_attr_string("/", "kind"), "grid");
   EXPECT_EQ(f.get_attr_string("/", "tests"), "air_water,water_air");
+  // Deterministic: a second run writes the same trials.
+  const auto again = tmp("g2.h5");
+  ASSERT_EQ(run("eval " + cfg("lee_env1_water_air.yaml") + " --seed 1000 --out " + again.string() +
+                " --grid '{spacing: 4, trials: 2}'").rc, 0);
+  io::H5Reader f2(again.string());
+  EXPECT_EQ(f2.read_f64("/trials/min_distance"), f.read_f64("/trials/min_distance"));
+  EXPECT_EQ(f2.read_f64("/trials/t_air"), f.read_f64("/trials/t_air"));
   const auto test = f.read_i64("/pairs/test");
   const auto pair_of_trial = f.read_i64("/trials/pair");
   const char* cols[] = {"success", "outcome", "collision_cause", "steps", "seed"};

@@ -7,9 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "config/config.hpp"
 #include "experiment/log_tables.hpp"
@@ -87,7 +85,8 @@ GridSpec parse_grid_spec(const std::string& spec) {
   if (root.IsNull()) return g;
   if (!root.IsMap()) rd.fail(root, "grid", "expected a mapping of grid keys");
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    std::string key;
+    if (!scalar_as(kv.first, key)) rd.fail(kv.first, "grid", "a key must be a name");
     const YAML::Node& v = kv.second;
     if (key == "spacing") {
       g.spacing = rd.real(v, key);
@@ -235,8 +234,14 @@ Grid make_grid(const ExperimentConfig& cfg, const GridSpec& spec) {
     for (const Vec3d& p : {t.start, t.target}) {
       const bool water_end = !in_air(p) && p[2] == g.water[2];
       const bool air_end = g.vary == GridVary::target && in_air(p) && p[2] == g.air[2];
-      if ((water_end || air_end) && find(p[0], p[1]) < 0)
+      if (!water_end && !air_end) continue;
+      const int at = find(p[0], p[1]);
+      if (at < 0) {
         g.cells.push_back({p[0], p[1], GridCellSource::test, -1, RiserSide::none});
+      } else {  // a lattice cell rounded off the pose (20 * 0.1 != 2): take the pose's exact value
+        g.cells[at].x = p[0];
+        g.cells[at].y = p[1];
+      }
     }
 
   for (GridDirection dir : spec.directions)
@@ -317,10 +322,16 @@ GridSummary run_grid(const ExperimentConfig& cfg, const std::string& config_yaml
     for (const Riser& r : s.risers) risers.insert(risers.end(), {r.x, r.y, r.radius});
     file->set_attr("/", "risers", risers);  // x, y, radius of each riser in turn
     std::string directions;
-    for (const auto& d : sum.directions) directions += (directions.empty() ? "" : ",") + std::string(grid_direction_name(d.direction));
+    for (const auto& d : sum.directions) {
+      if (!directions.empty()) directions += ',';
+      directions += grid_direction_name(d.direction);
+    }
     file->set_attr("/", "directions", directions);
     std::string tests;
-    for (std::size_t t = 0; t < s.tests.size(); ++t) tests += (t ? "," : "") + s.tests[t].name;
+    for (std::size_t t = 0; t < s.tests.size(); ++t) {
+      if (t) tests += ',';
+      tests += s.tests[t].name;
+    }
     file->set_attr("/", "tests", tests);  // the names that /pairs/test indexes
     pairs_t.emplace(*file, "/pairs");
     trials_t.emplace(*file, "/trials");
