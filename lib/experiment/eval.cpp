@@ -183,7 +183,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     if (traj_t || opt.on_step)
       obs = [&](const NavEnv& e, int step, const Eigen::Vector3d& a, double rew) {
         if (traj_t) traj_t->append(trajectory_row(i, step, e, a, rew, lee));
-        if (opt.on_step) opt.on_step(e, step, a, rew);
+        if (opt.on_step) opt.on_step(i, e, step, a, rew);
       };
     const TrialResult r = run_trial(env, start, cfg.scenario.start_yaw, target, seed, policy, obs, opt.on_transition);
     results.push_back(r);

@@ -47,8 +47,8 @@ struct EvalOptions {
   std::function<void(const Observation&, const Eigen::Vector3d&, const StepResult&, const Observation&)> on_transition;
   // Read after every trial (empty: zeros).
   std::function<LearnerState()> learner_state;
-  // Sees every step of every trial, trials in order (read only: the results do not depend on it).
-  StepObserver on_step;
+  // Sees every step of trial `trial` as StepObserver does (read only: the results do not depend on it).
+  std::function<void(int trial, const NavEnv&, int step, const Eigen::Vector3d& action, double reward)> on_step;
 };
 
 struct TrialResult {

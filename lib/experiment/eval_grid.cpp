@@ -352,11 +352,12 @@ GridSummary run_grid(const ExperimentConfig& cfg, const std::string& config_yaml
     o.record_trajectories = false;
     o.start = Vector3(pair.start[0], pair.start[1], pair.start[2]);
     o.target = Vector3(pair.target[0], pair.target[1], pair.target[2]);
-    double min_distance = std::numeric_limits<double>::infinity(), min_range = min_distance;
-    o.on_step = [&](const NavEnv& e, int, const Eigen::Vector3d&, double) {
-      min_distance = std::min(min_distance, e.distance_to_target());
+    // Per trial, so that the minima do not depend on the order the trials run in.
+    std::vector<double> min_distance(grid.trials, std::numeric_limits<double>::infinity()), min_range = min_distance;
+    o.on_step = [&](int i, const NavEnv& e, int, const Eigen::Vector3d&, double) {
+      min_distance[i] = std::min(min_distance[i], e.distance_to_target());
       const Observation& ob = e.observation();
-      for (int b = 0; b < kTrajectoryRanges; ++b) min_range = std::min(min_range, static_cast<double>(ob[b]));
+      for (int b = 0; b < kTrajectoryRanges; ++b) min_range[i] = std::min(min_range[i], static_cast<double>(ob[b]));
     };
     const auto on_trial = [&](int i, const TrialResult& r) {
       if (trials_t) {
@@ -371,11 +372,10 @@ GridSummary run_grid(const ExperimentConfig& cfg, const std::string& config_yaml
         row.t_under = r.t_under;
         row.steps = r.steps;
         row.final_distance = r.final_distance;
-        row.min_distance = min_distance;
-        row.min_range = min_range;
+        row.min_distance = min_distance[i];
+        row.min_range = min_range[i];
         trials_t->append(row);
       }
-      min_distance = min_range = std::numeric_limits<double>::infinity();
     };
     const EvalSummary es = run_eval(cfg, config_yaml, o, policy, stop, on_trial);
     trials_done += es.trials;
