@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -72,9 +73,14 @@ const EnumNames<Method> kMethods{{{"lee", Method::lee},
                                   {"sac", Method::sac},
                                   {"td3", Method::td3}}};
 
-// For messages: the shortest text that reads back to x (4.9, not 4.9000000000000004).
+// For messages: whole numbers as integers (1e8 as 100000000), others as the shortest text that
+// reads back to x (4.9, not 4.9000000000000004).
 std::string fmt_num(double x) {
   char buf[64];
+  if (std::isfinite(x) && x == std::trunc(x) && std::fabs(x) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", x);
+    return buf;
+  }
   const auto res = std::to_chars(buf, buf + sizeof buf, x);
   return std::string(buf, res.ptr);
 }
