@@ -61,14 +61,18 @@ TEST(ReportVariants, PerReplicateKeysAndTheComputeSectionMakeNoVariant) {
   EXPECT_EQ(huauv::variant_labels({a, b, c}), (std::vector<std::string>{"", "", ""}));
 }
 
-// A section the method never reads makes no variant: DDPG files evaluated by binaries with
-// different `lee` defaults are one row; for the Lee baseline, so are different `agent` sections.
-// A key the method does read still splits the row.
+// A key the method never reads makes no variant: DDPG files evaluated by binaries with different
+// lee.reference_speed defaults are one row; for the Lee baseline, so are different `agent`
+// sections. A key the method does read still splits the row, the Lee gains for DDPG too (its
+// velocity commands go through the Lee controller).
 TEST(ReportVariants, SectionsTheMethodDoesNotReadMakeNoVariant) {
   const std::string ddpg = "scenario: env1\nmethod: ddpg\n";
   EXPECT_EQ(huauv::variant_labels({dumped(ddpg + "lee: {reference_speed: 0}\n"),
                                    dumped(ddpg + "lee: {reference_speed: 0.25}\n")}),
             (std::vector<std::string>{"", ""}));
+  EXPECT_EQ(huauv::variant_labels({dumped(ddpg + "lee: {position_gain: [4, 4, 4]}\n"),
+                                   dumped(ddpg + "lee: {position_gain: [5, 5, 5]}\n")}),
+            (std::vector<std::string>{"position_gain=[4.0, 4.0, 4.0]", "position_gain=[5.0, 5.0, 5.0]"}));
   const std::string lee = "scenario: env1\nmethod: lee\n";
   EXPECT_EQ(huauv::variant_labels({dumped(lee + "agent: {batch_size: 64}\n"), dumped(lee + "agent: {batch_size: 32}\n")}),
             (std::vector<std::string>{"", ""}));

@@ -143,6 +143,10 @@ int main(int argc, char** argv) {
   bool show_sources = false;
   show->add_option("CONFIG", show_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
   show->add_flag("--sources", show_sources, "name the file, option or default that set each key");
+  bool show_stored = false;
+  show->add_flag("--stored", show_stored,
+                 "CONFIG is a config huauv stored (a run's config.yaml), maybe by an older binary: read its "
+                 "sentinels and missing named tests as that binary meant them");
   show->add_option("--set", sets, set_help)->allow_extra_args(false);
 
   // --- bench
@@ -180,7 +184,7 @@ int main(int argc, char** argv) {
     Overrides ov;
     ov.set_args(sets);
     if (*show) {
-      const auto r = huauv::resolve_config(show_config, ov.list);
+      const auto r = show_stored ? huauv::resolve_stored_file(show_config, ov.list) : huauv::resolve_config(show_config, ov.list);
       std::cout << (show_sources ? huauv::dump_sources(r) : huauv::dump_config(r.cfg));
       return kExitOk;
     }

@@ -1240,6 +1240,12 @@ ResolvedConfig resolve_stored_config(const std::string& text, const std::string&
   return r;
 }
 
+ResolvedConfig resolve_stored_file(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ConfigError(path + ": config file not found");
+  return resolve_stored_config(read_file(path, "config file"), path, overrides);
+}
+
 ExperimentConfig load_config(const std::string& path) { return resolve_config(path).cfg; }
 
 void validate_config(const ExperimentConfig& cfg, const std::string& source) {

@@ -57,6 +57,8 @@ ExperimentConfig parse_stored_config(const std::string& yaml_text, const std::st
 // parse_stored_config, then the overrides; `source` names it in messages.
 ResolvedConfig resolve_stored_config(const std::string& yaml_text, const std::string& source,
                                      const std::vector<ConfigOverride>& overrides);
+// resolve_stored_config of a file (a run's config.yaml; `huauv config show --stored`).
+ResolvedConfig resolve_stored_file(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
 // The fully resolved config as YAML (every key, defaults filled in). parse_config(dump) == cfg.
 std::string dump_config(const ExperimentConfig& cfg);
 // `config show --sources`: one line per key, "key: value  # who set it".

@@ -48,15 +48,17 @@ bool per_replicate_key(const std::string& k) {
   return keys.count(k) || k == "compute" || k.rfind("compute.", 0) == 0;
 }
 
-// Sections the method never reads: a DRL agent flies without the Lee controller (a `lee` default
-// changed between binaries must not split a DDPG row), and the Lee baseline has no agent to train.
+// Keys the method never reads: the Lee baseline's reference trajectory (lee.reference_speed,
+// whose default changed between binaries) is not flown by a DRL agent, whose velocity commands
+// go through the Lee controller's gains, and the Lee baseline has no agent to train. As
+// training's resume check (config_identity in train.cpp) treats them.
 bool unused_by_method(const std::string& k, const std::string& method) {
   const auto in = [&](const char* section) {
     const std::string s(section);
     return k == s || k.rfind(s + ".", 0) == 0;
   };
   if (method == "lee") return in("agent") || in("train");
-  return in("lee");
+  return k == "lee.reference_speed";
 }
 
 // A node as one line of YAML flow style, so that a list or a mapping is one comparable value.

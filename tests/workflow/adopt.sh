@@ -25,6 +25,17 @@ Q=$REPO/configs/experiments/table2/quick/ddpg_env1.yaml
 "$BIN" train "$Q" --set train.episodes=6 --seed 1 --out "$W/src/s1" >/dev/null
 "$BIN" train "$Q" --set train.episodes=6 --seed 7 --out "$W/src/s7" >/dev/null
 "$BIN" train "$Q" --set train.episodes=4 --seed 0 --out "$W/src/s0_short" >/dev/null
+# Seed 0 as an older binary stored its config.yaml: the sentinels tau -1 and critic_loss auto,
+# lee.reference_speed at its old default 0, no named tests. The same training: adopted.
+"$BIN" train "$Q" --set train.episodes=6 --seed 0 --out "$W/old/s0" >/dev/null
+$PY - "$W/old/s0/config.yaml" <<'PYEOF'
+import sys, yaml
+p = sys.argv[1]
+d = yaml.safe_load(open(p))
+d["agent"]["tau"], d["agent"]["critic_loss"], d["lee"]["reference_speed"] = -1.0, "auto", 0.0
+d["scenario"].pop("tests"), d["scenario"].pop("test")
+open(p, "w").write(yaml.safe_dump(d, sort_keys=False))
+PYEOF
 before=$(cd "$W/src" && find . -type f -exec md5sum {} + | sort)
 "$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/sweep.yaml" --into "$W/out" --link \
   "$W/src/s1" "$W/src/s7" "$W/src/s0_short" > "$W/adopt.txt" 2>&1 || { cat "$W/adopt.txt"; fail "adopt_runs.py failed"; }
@@ -33,6 +44,8 @@ grep -q "adopt: ddpg-episodes=6_s1 <- $W/src/s1" "$W/adopt.txt" || fail "s1 not 
 grep -q "s7: its config and seed 7 match no run" "$W/adopt.txt" || fail "s7 not refused"
 grep -q "s0_short: its config and seed 0 match no run" "$W/adopt.txt" || fail "s0_short (4 episodes) not refused"
 grep -q "^adopt: 1 run(s) adopted" "$W/adopt.txt" || fail "adopted count"
+"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/sweep.yaml" --into "$W/old_out" "$W/old/s0" > "$W/adopt_old.txt" 2>&1 || { cat "$W/adopt_old.txt"; fail "adopt_runs.py failed on old/s0"; }
+grep -q "adopt: ddpg-episodes=6_s0 <- $W/old/s0" "$W/adopt_old.txt" || { cat "$W/adopt_old.txt"; fail "old/s0 (an older binary's config.yaml) not adopted"; }
 [ -L "$W/out/train/ddpg-episodes=6_s1/checkpoint.bin" ] || fail "--link did not symlink the checkpoint"
 [ ! -e "$W/out/train/ddpg-episodes=6_s0" ] || fail "a run directory for seed 0 was made"
 # A second adoption keeps the run.

@@ -4,7 +4,7 @@ them again (docs/cluster.md "Reuse").
 
   adopt_runs.py --sweep SPEC --into OUT [--link] [--seeds K|A-B] SRC_RUN_DIR...
 
-A source is adopted as OUT/train/<run>/ when `huauv config show SRC/config.yaml` equals the
+A source is adopted as OUT/train/<run>/ when `huauv config show --stored SRC/config.yaml` equals the
 resolved config of that run of the sweep, seed included (train.keep_checkpoints_every, an output
 option, aside), and its training finished (train.h5 complete, checkpoint.bin present). Its files
 are copied, the checkpoints (*.bin) symlinked instead with --link (they are replaced by rename,

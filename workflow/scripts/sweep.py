@@ -150,8 +150,9 @@ def strip_comments(text):
     return "".join(ln for ln in text.splitlines(True) if not ln.startswith("#"))
 
 
-def config_show(bin_, cfg, sets=()):
-    cmd = [bin_, "config", "show", cfg] + [a for k, v in sets for a in ("--set", f"{k}={set_value(v)}")]
+def config_show(bin_, cfg, sets=(), stored=False):
+    cmd = [bin_, "config", "show", cfg] + (["--stored"] if stored else []) + \
+        [a for k, v in sets for a in ("--set", f"{k}={set_value(v)}")]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         raise SpecError(f"{' '.join(cmd)}: {r.stderr.strip() or r.stdout.strip()}")
@@ -350,6 +351,18 @@ def write_done(run_dir, extra=None):
     return d
 
 
+def training_identity(d):
+    """A resolved config (a dict) as the training it describes: without the keys a training does
+    not depend on, as `huauv train --resume` compares them (config_identity in
+    lib/experiment/train.cpp), but with train.episodes kept (a shorter run is not the same run)."""
+    d = json.loads(json.dumps(d))
+    d.get("train", {}).pop("keep_checkpoints_every", None)  # an output option (docs/usage.md)
+    d.get("scenario", {}).pop("tests", None)  # labels of poses; start and target stay
+    d.get("scenario", {}).pop("test", None)
+    d.get("lee", {}).pop("reference_speed", None)  # the Lee baseline's reference, its default changed
+    return json.dumps(d, sort_keys=True)
+
+
 def adopt(plan, out, bin_, srcs, link=False, log=print):
     """Copy (or, with link, symlink the checkpoints of) finished run directories whose resolved
     config and seed equal a run of the plan into OUT/train/<run>/, with its done marker, so the
@@ -358,8 +371,7 @@ def adopt(plan, out, bin_, srcs, link=False, log=print):
     for run, r in plan["runs"].items():
         d = yaml.safe_load(plan["configs"][r["config"]]["text"])
         d["seed"] = r["seed"]
-        d.get("train", {}).pop("keep_checkpoints_every", None)  # an output option (docs/usage.md)
-        by_cfg.setdefault(json.dumps(d, sort_keys=True), []).append(run)
+        by_cfg.setdefault(training_identity(d), []).append(run)
     n = 0
     for src in srcs:
         src = os.path.abspath(src)
@@ -370,9 +382,9 @@ def adopt(plan, out, bin_, srcs, link=False, log=print):
         if not st[0] or not os.path.isfile(os.path.join(src, "checkpoint.bin")):
             log(f"adopt: {src}: training not finished (train.h5 not complete); skipped")
             continue
-        d = yaml.safe_load(config_show(bin_, os.path.join(src, "config.yaml")))
-        d.get("train", {}).pop("keep_checkpoints_every", None)
-        runs = by_cfg.get(json.dumps(d, sort_keys=True))
+        # A run's config.yaml, maybe written by an older binary (its sentinels, no named tests).
+        d = yaml.safe_load(config_show(bin_, os.path.join(src, "config.yaml"), stored=True))
+        runs = by_cfg.get(training_identity(d))
         if not runs:
             log(f"adopt: {src}: its config and seed {d.get('seed')} match no run of {plan['spec']}; skipped")
             continue
