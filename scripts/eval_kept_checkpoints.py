@@ -5,7 +5,8 @@ directions of its scenario, and summarises the success rate along training.
   TRAIN_DIR/config.yaml            the run's resolved config: its scenario's named tests
                                    air_water and water_air, flown with `huauv eval --test` (a
                                    config written before named tests: start -> target, and the
-                                   reverse)
+                                   reverse); or --config, e.g. the experiment config
+                                   the run was trained from (`scenario: env1`: its named tests)
   TRAIN_DIR/checkpoints/ep*.bin    the kept checkpoints
 
 writes, into --out (default TRAIN_DIR/kept_eval):
@@ -17,6 +18,8 @@ With --mirror it evaluates the mirror image of the two tests instead (y -> -y of
 target; the tank, risers, start pose and vehicle are symmetric under it, see
 results/sensitivity.md, "Mirror test"), into epNNNNN_<direction>_mirror.h5,
 kept_checkpoints_mirror.csv and kept_checkpoints_mirror.png / .pdf.
+
+--last N evaluates only the last N kept checkpoints.
 
 Resumable: an eval file that is complete with the requested trials is not run again.
 Example:
@@ -56,6 +59,7 @@ def main():
     ap.add_argument("--config", help="config to evaluate with (default TRAIN_DIR/config.yaml)")
     ap.add_argument("--paper", type=float, nargs=2, metavar=("A2W", "W2A"),
                     help="the paper's success %% for air->water and water->air, drawn as lines")
+    ap.add_argument("--last", type=int, metavar="N", help="only the last N kept checkpoints")
     ap.add_argument("--mirror", action="store_true", help="evaluate the tests reflected in y (y -> -y)")
     ap.add_argument("--bin", default=os.environ.get("HUAUV_BIN", os.path.join(ROOT, "build", "apps", "huauv")))
     a = ap.parse_args()
@@ -66,15 +70,28 @@ def main():
     kept = sorted(n for n in os.listdir(ckpt_dir) if n.startswith("ep") and n.endswith(".bin"))
     if not kept:
         sys.exit(f"eval_kept_checkpoints: no ep*.bin in {ckpt_dir}")
+    if a.last is not None:
+        if a.last < 1:
+            print(f"eval_kept_checkpoints: --last {a.last}: must be at least 1", file=sys.stderr)
+            sys.exit(2)
+        kept = kept[-a.last:]
     config = a.config or os.path.join(a.train_dir, "config.yaml")
     with open(config) as f:
         scen = yaml.safe_load(f)["scenario"]
-    tests = scen.get("tests") or {}
-    if "air_water" in tests and "water_air" in tests:
-        pairs = [(d, tests[d]["start"], tests[d]["target"]) for d in ("air_water", "water_air")]
-    else:  # a config.yaml of a run trained before scenarios had named tests
-        start, target = scen["start"], scen["target"]
-        pairs = [(direction_name(s), s, t) for s, t in ((start, target), (target, start))]
+    if isinstance(scen, str):  # an experiment config naming a built-in scenario, which has both named tests
+        if a.mirror:
+            print(f"eval_kept_checkpoints: --mirror needs a resolved config (its poses); {config} names scenario {scen}",
+                  file=sys.stderr)
+            sys.exit(2)
+        tests = {"air_water": None, "water_air": None}
+        pairs = [(d, None, None) for d in tests]
+    else:
+        tests = scen.get("tests") or {}
+        if "air_water" in tests and "water_air" in tests:
+            pairs = [(d, tests[d]["start"], tests[d]["target"]) for d in ("air_water", "water_air")]
+        else:  # a config.yaml of a run trained before scenarios had named tests
+            start, target = scen["start"], scen["target"]
+            pairs = [(direction_name(s), s, t) for s, t in ((start, target), (target, start))]
     if a.mirror:
         pairs = [(d, *([p[0], 0.0 - p[1], p[2]] for p in (s, t))) for d, s, t in pairs]
     suffix = "_mirror" if a.mirror else ""

@@ -87,6 +87,12 @@ set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
 add_test(NAME plot_success_map_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_success_map_check.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/plot_success_map_check)
 
+# scripts/agent_maps.py (agent success maps over seeds, beside Lee) on hand-written grid files and
+# scripts/checkpoint_spread.py's spreads, against numbers worked by hand; refusals (exit 2).
+add_test(NAME agent_maps_check
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/agent_maps_check.py ${CMAKE_BINARY_DIR}/agent_maps_check)
+set_tests_properties(agent_maps_check PROPERTIES TIMEOUT 60)
+
 # `huauv report` on per-seed CSV fixtures: its statistics against values worked by hand and
 # against scipy.stats, the verdicts, refusals (exit 2) and the per-seed figures.
 add_test(NAME report_scipy

@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""Spread of Table II success between training seeds and between the late checkpoints of one seed.
+
+For each finished RUN_DIR (see scripts/sweep_runs.py) it evaluates the last N kept checkpoints
+(train.keep_checkpoints_every) on both Table II tests with scripts/eval_kept_checkpoints.py
+(--trials trials from --seed, as Table II: 100 from 1000) into OUT/kept/<run>/, and writes
+  OUT/spread.csv   per group (<method>_env<N>) and test: the final checkpoint's success per seed,
+                   its SD and range between seeds, and the SD and range of success over each
+                   seed's last N checkpoints, averaged over the seeds
+  OUT/spread.md    the same, with each run's success at each checkpoint
+
+The final checkpoint is the last kept one; the table says whether it is byte-identical to
+RUN/checkpoint.bin (it is when training ended on a kept episode). SDs are sample SDs (n - 1),
+so need 2 values. Every checkpoint flies the same trial seeds, so the checkpoint-to-checkpoint
+differences are the policy's, not new trial draws; the binomial SE sqrt(p(1 - p)/trials) at the
+row's mean success is given as the scale of trial-sampling noise for one fixed policy.
+
+Resumable (eval_kept_checkpoints.py reuses complete files).
+Usage: checkpoint_spread.py OUT RUN_DIR [RUN_DIR ...] [--last 5] [--trials 100] [--seed 1000]
+"""
+import argparse
+import csv
+import filecmp
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import sweep_runs  # noqa: E402
+
+DIRECTIONS = ("air_water", "water_air")
+
+
+def read_kept(path):
+    """{direction: [(episode, success %)]} of an eval_kept_checkpoints.py CSV, by episode."""
+    out = {d: [] for d in DIRECTIONS}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            out[r["direction"]].append((int(r["episode"]), float(r["success_pct"])))
+    return {d: sorted(v) for d, v in out.items()}
+
+
+def sd(x):
+    return float(np.std(x, ddof=1)) if len(x) >= 2 else None
+
+
+def spread_rows(groups, trials):
+    """groups: {group: [(run, {direction: [(episode, success %)]})]} -> one dict per group and test."""
+    rows = []
+    for group, members in groups.items():
+        for d in DIRECTIONS:
+            series = [(run, kept[d]) for run, kept in members if kept[d]]
+            if not series:
+                continue
+            final = [s[-1][1] for _, s in series]
+            within = [[v for _, v in s] for _, s in series]
+            w_sd = [sd(w) for w in within]
+            p = float(np.mean([v for w in within for v in w])) / 100
+            rows.append(dict(group=group, direction=d, seeds=len(series), runs=" ".join(r for r, _ in series),
+                             final=final, between_sd=sd(final), between_range=max(final) - min(final) if len(final) >= 2 else None,
+                             checkpoints=min(len(w) for w in within),
+                             within_sd=float(np.mean(w_sd)) if None not in w_sd else None,
+                             within_range=float(np.mean([max(w) - min(w) for w in within])),
+                             binomial_se=100 * math.sqrt(p * (1 - p) / trials)))
+    return rows
+
+
+def fmt(v):
+    return "—" if v is None else f"{v:.1f}"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("out")
+    ap.add_argument("runs", nargs="+", metavar="RUN_DIR")
+    ap.add_argument("--last", type=int, default=5, help="kept checkpoints per run, the last N (default 5)")
+    ap.add_argument("--trials", type=int, default=100)
+    ap.add_argument("--seed", type=int, default=1000)
+    a = ap.parse_args(argv)
+    if a.last < 2:
+        sweep_runs.fail(f"checkpoint_spread: --last {a.last}: need at least 2 checkpoints for a spread")
+    runs = sweep_runs.resolve_all(a.runs)
+    if not runs:
+        sweep_runs.fail("checkpoint_spread: no finished run among the RUN_DIRs")
+    groups, kept_of, final_same = {}, {}, {}
+    for r in runs:
+        out = os.path.join(a.out, "kept", r.name)
+        cmd = ["/usr/bin/python3", os.path.join(HERE, "eval_kept_checkpoints.py"), r.path, "--out", out,
+               "--config", r.config, "--last", str(a.last), "--trials", str(a.trials), "--seed", str(a.seed)]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            sweep_runs.fail(f"checkpoint_spread: {' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}{p.stderr}")
+        kept = read_kept(os.path.join(out, "kept_checkpoints.csv"))
+        kept_of[r.name] = kept
+        last = max(e for v in kept.values() for e, _ in v)
+        final_same[r.name] = (last, filecmp.cmp(os.path.join(r.path, "checkpoints", f"ep{last:05d}.bin"),
+                                                os.path.join(r.path, "checkpoint.bin"), shallow=False))
+        groups.setdefault(r.group, []).append((r.name, kept))
+    rows = spread_rows(groups, a.trials)
+
+    with open(os.path.join(a.out, "spread.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["group", "direction", "seeds", "runs", "final_success_pct", "between_seed_sd", "between_seed_range",
+                    "checkpoints", "within_seed_sd_mean", "within_seed_range_mean", "binomial_se"])
+        for r in rows:
+            w.writerow([r["group"], r["direction"], r["seeds"], r["runs"], " ".join(f"{v:.0f}" for v in r["final"]),
+                        *(fmt(r[k]).replace("—", "") for k in ("between_sd", "between_range")), r["checkpoints"],
+                        *(fmt(r[k]).replace("—", "") for k in ("within_sd", "within_range", "binomial_se"))])
+    lines = ["# Spread of Table II success: between seeds and between checkpoints of one seed", "",
+             f"Success % over {a.trials} Table II trials (seeds {a.seed}–{a.seed + a.trials - 1}). Between seeds: the final",
+             "checkpoints of the seeds. Within a seed: its last kept checkpoints (100 episodes apart), the SD",
+             "and range over them, averaged over the seeds. SDs are sample SDs; \"—\": one value only.", "",
+             "| group | test | seeds | final success per seed | between-seed SD | between-seed range | checkpoints per seed "
+             "| within-seed SD (mean) | within-seed range (mean) | binomial SE |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        per = ", ".join(f"{v:.0f}" for v in r["final"])
+        lines.append(f"| {r['group']} | {r['direction'].replace('_', ' → ')} | {r['seeds']} | {per} | {fmt(r['between_sd'])} | "
+                     f"{fmt(r['between_range'])} | {r['checkpoints']} | {fmt(r['within_sd'])} | {fmt(r['within_range'])} | "
+                     f"{fmt(r['binomial_se'])} |")
+    lines += ["", "Each run's success at its checkpoints (episode: success %):", "",
+              "| run | test | checkpoints | final = checkpoint.bin |", "|---|---|---|---|"]
+    for r in runs:
+        last, same = final_same[r.name]
+        for d in DIRECTIONS:
+            pts = ", ".join(f"{e}: {v:.0f}" for e, v in kept_of[r.name][d])
+            lines.append(f"| {r.name} | {d.replace('_', ' → ')} | {pts} | ep{last:05d}: {'yes' if same else 'no'} |")
+    lines += ["", f"The binomial SE is sqrt(p(1 − p)/{a.trials}) at the row's mean success p over all its checkpoints.",
+              "Every checkpoint flies the same trial seeds, so differences between checkpoints are the policy's.", "",
+              "Command:", "", "```bash",
+              "scripts/checkpoint_spread.py " + " ".join(argv if argv is not None else sys.argv[1:]), "```", ""]
+    with open(os.path.join(a.out, "spread.md"), "w") as f:
+        f.write("\n".join(lines))
+    for r in rows:
+        print(f"{r['group']:14s} {r['direction']:9s} seeds {r['seeds']}  final {[round(v) for v in r['final']]}  "
+              f"between SD {fmt(r['between_sd'])}  within SD {fmt(r['within_sd'])} (range {fmt(r['within_range'])})")
+    print(f"wrote {a.out}/spread.csv and spread.md")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
