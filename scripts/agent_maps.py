@@ -119,7 +119,7 @@ def write_md(rows, path, command):
     for name in dict.fromkeys(r["run"] for r in rows if r["level"] == "run"):
         t = {r["direction"]: r["trial_success_pct"] for r in rows if r["run"] == name}
         lines.append(f"| {name} | {fmt(t.get('air_water'))} | {fmt(t.get('water_air'))} |")
-    lines += ["", "Command:", "", "```bash", command, "```", ""]
+    lines += ["", "Command (a RUN_DIR is a `huauv train --out` directory; SWEEP/train/* is every run of `scripts/seed_sweep.sh SWEEP`, those still training skipped):", "", "```bash", command, "```", ""]
     with open(path, "w") as f:
         f.write("\n".join(lines))
 

@@ -131,7 +131,7 @@ def main(argv=None):
             lines.append(f"| {r.name} | {d.replace('_', ' → ')} | {pts} | ep{last:05d}: {'yes' if same else 'no'} |")
     lines += ["", f"The binomial SE is sqrt(p(1 − p)/{a.trials}) at the row's mean success p over all its checkpoints.",
               "Every checkpoint flies the same trial seeds, so differences between checkpoints are the policy's.", "",
-              "Command:", "", "```bash",
+              "Command (a RUN_DIR is a `huauv train --out` directory; SWEEP/train/* is every run of `scripts/seed_sweep.sh SWEEP`, those still training skipped):", "", "```bash",
               "scripts/checkpoint_spread.py " + " ".join(argv if argv is not None else sys.argv[1:]), "```", ""]
     with open(os.path.join(a.out, "spread.md"), "w") as f:
         f.write("\n".join(lines))
