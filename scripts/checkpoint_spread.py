@@ -112,7 +112,7 @@ def main(argv=None):
                         *(fmt(r[k]).replace("—", "") for k in ("within_sd", "within_range", "binomial_se"))])
     lines = ["# Spread of Table II success: between seeds and between checkpoints of one seed", "",
              f"Success % over {a.trials} Table II trials (seeds {a.seed}–{a.seed + a.trials - 1}). Between seeds: the final",
-             "checkpoints of the seeds. Within a seed: its last kept checkpoints (100 episodes apart), the SD",
+             "checkpoints of the seeds. Within a seed: its last kept checkpoints (episodes below), the SD",
              "and range over them, averaged over the seeds. SDs are sample SDs; \"—\": one value only.", "",
              "| group | test | seeds | final success per seed | between-seed SD | between-seed range | checkpoints per seed "
              "| within-seed SD (mean) | within-seed range (mean) | binomial SE |",
