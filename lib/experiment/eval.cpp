@@ -48,6 +48,20 @@ TrajectoryRow trajectory_row(int trial, int step, const NavEnv& env, const Eigen
 
 }  // namespace
 
+TrialColumns trial_columns(int i, std::uint64_t seed, const TrialResult& r) {
+  TrialColumns c;
+  c.trial = i;
+  c.seed = static_cast<std::int64_t>(seed);
+  c.success = r.success;
+  c.outcome = static_cast<int>(r.outcome);
+  c.collision_cause = static_cast<int>(r.cause);
+  c.t_air = r.t_air;
+  c.t_under = r.t_under;
+  c.steps = r.steps;
+  c.final_distance = r.final_distance;
+  return c;
+}
+
 TrialResult run_trial(NavEnv& env, const Vector3& start, double start_yaw, const Vector3& target, std::uint64_t seed,
                       const Policy& policy, const StepObserver& observer, const TransitionHook& on_transition) {
   env.reset(start, start_yaw, target, seed);
@@ -190,15 +204,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
     if (trials_t) {
       const LearnerState ls = opt.learner_state ? opt.learner_state() : LearnerState{};
       EvalRow row;
-      row.trial = i;
-      row.seed = static_cast<std::int64_t>(seed);
-      row.success = r.success;
-      row.outcome = static_cast<int>(r.outcome);
-      row.collision_cause = static_cast<int>(r.cause);
-      row.t_air = r.t_air;
-      row.t_under = r.t_under;
-      row.steps = r.steps;
-      row.final_distance = r.final_distance;
+      static_cast<TrialColumns&>(row) = trial_columns(i, seed, r);
       row.alpha = ls.alpha;
       row.updates = ls.updates;
       trials_t->append(row);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "env/nav_env.hpp"
+#include "experiment/log_tables.hpp"
 
 namespace huauv {
 
@@ -73,6 +74,9 @@ using TransitionHook = decltype(EvalOptions::on_transition);
 
 // Runs one trial; `observer` (optional) sees every step, `on_transition` (optional) every
 // agent transition.
+// The outcome columns of trial i, flown with `seed` (log_tables.hpp).
+TrialColumns trial_columns(int i, std::uint64_t seed, const TrialResult& r);
+
 TrialResult run_trial(NavEnv& env, const Vector3& start, double start_yaw, const Vector3& target,
                       std::uint64_t seed, const Policy& policy, const StepObserver& observer = {},
                       const TransitionHook& on_transition = {});

@@ -362,16 +362,8 @@ GridSummary run_grid(const ExperimentConfig& cfg, const std::string& config_yaml
     const auto on_trial = [&](int i, const TrialResult& r) {
       if (trials_t) {
         GridTrialRow row;
+        static_cast<TrialColumns&>(row) = trial_columns(i, opt.seed + static_cast<std::uint64_t>(i), r);
         row.pair = static_cast<int>(pi);
-        row.trial = i;
-        row.seed = static_cast<std::int64_t>(opt.seed + static_cast<std::uint64_t>(i));
-        row.success = r.success;
-        row.outcome = static_cast<int>(r.outcome);
-        row.collision_cause = static_cast<int>(r.cause);
-        row.t_air = r.t_air;
-        row.t_under = r.t_under;
-        row.steps = r.steps;
-        row.final_distance = r.final_distance;
         row.min_distance = min_distance[i];
         row.min_range = min_range[i];
         trials_t->append(row);

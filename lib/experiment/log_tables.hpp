@@ -9,8 +9,9 @@
 
 namespace huauv {
 
-// /eval of `huauv eval`: one row per trial.
-struct EvalRow {
+// One trial's outcome: the leading columns of /eval, and of /trials of `eval --grid` after its
+// pair index.
+struct TrialColumns {
   std::int32_t trial = 0;
   std::int64_t seed = 0;
   std::int32_t success = 0;
@@ -19,11 +20,9 @@ struct EvalRow {
   double t_air = 0, t_under = 0;
   std::int32_t steps = 0;
   double final_distance = 0;
-  double alpha = 0;
-  std::int64_t updates = 0;
 };
 template <class V>
-void fields(V& v, const EvalRow& r) {
+void trial_fields(V& v, const TrialColumns& r) {
   v("trial", r.trial, "", "trial index i");
   v("seed", r.seed, "", "trial seed S + i");
   v("success", r.success, "", "1 if the target was reached");
@@ -33,6 +32,16 @@ void fields(V& v, const EvalRow& r) {
   v("t_under", r.t_under, "s", "simulated time with z <= 0");
   v("steps", r.steps, "", "env steps (0.2 s each)");
   v("final_distance", r.final_distance, "m", "distance to the target at the end");
+}
+
+// /eval of `huauv eval`: one row per trial.
+struct EvalRow : TrialColumns {
+  double alpha = 0;
+  std::int64_t updates = 0;
+};
+template <class V>
+void fields(V& v, const EvalRow& r) {
+  trial_fields(v, r);
   v("alpha", r.alpha, "", "SAC temperature after the trial (0 for DDPG, TD3 and lee)");
   v("updates", r.updates, "", "network updates made during this evaluation so far (eval.continue_training)");
 }
@@ -107,32 +116,17 @@ void fields(V& v, const GridPairRow& r) {
   v("solved", r.solved, "", "1 if every one of trials_per_pair trials arrived");
 }
 
-// /trials of `huauv eval --grid`: one row per trial of every pair, pairs one after another.
-struct GridTrialRow {
+// /trials of `huauv eval --grid`: one row per trial of every pair, pairs one after another;
+// trial i of every pair has seed S + i, as in Table II.
+struct GridTrialRow : TrialColumns {
   std::int32_t pair = 0;
-  std::int32_t trial = 0;
-  std::int64_t seed = 0;
-  std::int32_t success = 0;
-  std::int32_t outcome = 0;
-  std::int32_t collision_cause = 0;
-  double t_air = 0, t_under = 0;
-  std::int32_t steps = 0;
-  double final_distance = 0;
   double min_distance = 0;
   double min_range = 0;
 };
 template <class V>
 void fields(V& v, const GridTrialRow& r) {
   v("pair", r.pair, "", "pair index in /pairs");
-  v("trial", r.trial, "", "trial index i within the pair");
-  v("seed", r.seed, "", "trial seed S + i (the same seeds for every pair, as in Table II)");
-  v("success", r.success, "", "1 if the target was reached");
-  v("outcome", r.outcome, "", "0 arrived, 1 collision, 2 time-out");
-  v("collision_cause", r.collision_cause, "", "0 none, 1 range < collision_range, 2 floor, 3 ceiling, 4 contact");
-  v("t_air", r.t_air, "s", "simulated time with z > 0");
-  v("t_under", r.t_under, "s", "simulated time with z <= 0");
-  v("steps", r.steps, "", "env steps (0.2 s each)");
-  v("final_distance", r.final_distance, "m", "distance to the target at the end");
+  trial_fields(v, r);
   v("min_distance", r.min_distance, "m", "closest approach to the target during the trial");
   v("min_range", r.min_range, "m", "smallest range reading of the trial (0 = closer than range_min)");
 }
