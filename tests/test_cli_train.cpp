@@ -31,19 +31,8 @@ std::string slurp(const fs::path& p) {
 TEST(CliTrain, SigtermCheckpointsAndResumeFinishes) {
   const fs::path out = tmp("run");
   fs::remove_all(out);
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string o = out.string();
-    execl(kBin.c_str(), kBin.c_str(), "train", "quick", "--episodes", "100000", "--out", o.c_str(), (char*)nullptr);
-    _exit(127);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  kill(pid, SIGTERM);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 130);
+  EXPECT_EQ(huauv::test::run_huauv_and_signal({"train", "quick", "--episodes", "100000", "--out", out.string()}, SIGTERM, 2500),
+            130);
   ASSERT_TRUE(fs::exists(out / "checkpoint.bin"));
   ASSERT_TRUE(fs::exists(out / "config.yaml"));
   std::int64_t done = 0;

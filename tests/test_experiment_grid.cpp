@@ -315,21 +315,10 @@ TEST(CliGrid, TableTwoPairsAreBitIdenticalToHuauvEval) {
 
 TEST(CliGrid, InterruptedGridIsMarkedIncomplete) {
   const auto out = tmp("interrupted.h5");
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string c = cfg("lee_env1_water_air.yaml");
-    const std::string o = out.string();
-    execl(kBin.c_str(), kBin.c_str(), "eval", c.c_str(), "--out", o.c_str(), "--grid", "{spacing: 0.5, trials: 5}",
-          (char*)nullptr);
-    _exit(127);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  kill(pid, SIGINT);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 130);
+  EXPECT_EQ(huauv::test::run_huauv_and_signal({"eval", cfg("lee_env1_water_air.yaml"), "--out", out.string(), "--grid",
+                                         "{spacing: 0.5, trials: 5}"},
+                                        SIGINT, 1500),
+            130);
   ASSERT_TRUE(fs::exists(out));
   io::H5Reader f(out.string());
   EXPECT_EQ(f.get_attr_int("/", "complete"), 0);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/rng.hpp"
+#include "rl_test_util.hpp"
 #include "rl/adam.hpp"
 #include "rl/flops.hpp"
 #include "rl/gemm.hpp"
@@ -27,12 +28,7 @@ namespace {
 // GEMM
 // ---------------------------------------------------------------------------------------
 
-Eigen::MatrixXf random_matrix(Rng& rng, int r, int c) {
-  Eigen::MatrixXf m(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) m(i, j) = static_cast<float>(rng.uniform(-1, 1));
-  return m;
-}
+using test::random_matrix;
 
 // C = op(A) op(B) (+ C) against Eigen in double, over shapes that hit every edge of the
 // blocking (m, n, k around the 32 x 12 tile, the 256 k-block, small-m and GEMV paths) and

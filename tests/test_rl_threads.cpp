@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/rng.hpp"
+#include "rl_test_util.hpp"
 #include "rl/agent.hpp"
 #include "rl/gemm.hpp"
 #include "rl/serialize.hpp"
@@ -22,12 +23,7 @@ using namespace huauv::rl;
 
 namespace {
 
-Eigen::MatrixXf random_matrix(Rng& rng, int r, int c) {
-  Eigen::MatrixXf m(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) m(i, j) = static_cast<float>(rng.uniform(-1, 1));
-  return m;
-}
+using test::random_matrix;
 
 // Every chunk runs exactly once, on a valid slot (0 on the caller, others on workers), and no
 // slot runs two chunks at once (a slot's buffers are its thread's). Which thread takes which
