@@ -22,7 +22,8 @@ round; "of roofline" is huauv's FLOPs per update / time / that GEMM rate.
 
 Refuses to run unless torch's BLAS is OpenBLAS (the library loaded for sgemm, and its
 openblas_get_config()). OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are removed from the environment
-before torch loads, so OpenBLAS picks its kernels for this CPU itself (the table says which).
+before torch loads, so OpenBLAS picks its kernels for this CPU itself (the table says which);
+--keep-openblas-env leaves them, to measure torch as the environment configures it.
 """
 import argparse, ctypes, json, os, resource, statistics, subprocess, sys, time
 
@@ -148,13 +149,16 @@ def per_call(f, seconds, min_reps):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "apps", "huauv", "huauv"))
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "apps", "huauv"))
     ap.add_argument("--config", default=os.path.join(ROOT, "configs", "experiments", "table2", "paper", "sac_env1.yaml"))
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--seconds", type=float, default=1.0, help="time per measurement")
     ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--keep-openblas-env", action="store_true",
+                    help="leave OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE as the environment sets them")
     args = ap.parse_args()
-    removed = [f"{k}={os.environ.pop(k)}" for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE") if k in os.environ]
+    removed = [] if args.keep_openblas_env else \
+        [f"{k}={os.environ.pop(k)}" for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE") if k in os.environ]
     threads = [int(x) for x in args.threads.split(",")]
 
     import yaml
