@@ -119,16 +119,18 @@ def test_step_before_reset_and_bad_args():
 
 def test_kernel_time_counts_the_stepping_only():
     # The overhead figure of examples/bench_vec.py rests on it: nothing before the first step, and
-    # with one thread the calling thread's CPU time inside the stepping cannot exceed the wall
-    # time around it, nor the thread's CPU time over the whole loop.
+    # with one thread the calling thread's CPU time inside the stepping is part of the wall time
+    # around it and of the thread's CPU time over the whole loop. The thread CPU clock is read
+    # 2 x 200 times inside against twice outside, so its microsecond-level read-out jitter is
+    # allowed for (1 % and 0.1 ms; the binding's share at this N is about 10 %).
     import time
     vec = huauv.VecNavEnv(4, SHORT, seed=0, threads=1)
     vec.reset()
     assert vec.kernel_time == {"wall_s": 0.0, "thread_cpu_s": 0.0}
     c0 = time.thread_time()
-    for _ in range(50):
+    for _ in range(200):
         vec.step(np.zeros((4, 3)))
     loop_cpu = time.thread_time() - c0
     k = vec.kernel_time
-    assert 0.0 < k["thread_cpu_s"] <= k["wall_s"] + 1e-6
-    assert k["thread_cpu_s"] <= loop_cpu + 1e-6
+    assert 0.0 < k["thread_cpu_s"] <= 1.01 * k["wall_s"] + 1e-4
+    assert k["thread_cpu_s"] <= 1.01 * loop_cpu + 1e-4
