@@ -49,7 +49,10 @@ grep -q "adopt: ddpg-episodes=6_s0 <- $W/old/s0" "$W/adopt_old.txt" || { cat "$W
 [ -L "$W/out/train/ddpg-episodes=6_s1/checkpoint.bin" ] || fail "--link did not symlink the checkpoint"
 [ ! -e "$W/out/train/ddpg-episodes=6_s0" ] || fail "a run directory for seed 0 was made"
 # A second adoption keeps the run.
-"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/sweep.yaml" --into "$W/out" "$W/src/s1" | grep -q "already finished" || fail "re-adoption not kept"
+# (Output to a file, not a pipe into grep -q: grep stops reading at its match, and the script's
+# next line would then fail on the closed pipe.)
+"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/sweep.yaml" --into "$W/out" "$W/src/s1" > "$W/readopt.txt" 2>&1
+grep -q "already finished" "$W/readopt.txt" || { cat "$W/readopt.txt"; fail "re-adoption not kept"; }
 # The workflow trains seed 0 only, and evaluates both.
 "$REPO/scripts/workflow.sh" "$W/sweep.yaml" "$W/out" > "$W/flow.txt" 2>&1 || { tail -n 30 "$W/flow.txt"; fail "workflow failed"; }
 n=$(grep -c "^rule train:" "$W/flow.txt" || true)
@@ -83,7 +86,8 @@ keep_checkpoints_every: 3
 experiments:
   - {name: ddpg, experiment: table2/quick/ddpg_env1.yaml, set: {train.episodes: 6}}
 YAML
-"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/keep.yaml" --into "$W/keep" "$W/src/s1" | grep -q "lacks the checkpoints kept every 3 episodes" \
+"$REPO/workflow/scripts/adopt_runs.py" --sweep "$W/keep.yaml" --into "$W/keep" "$W/src/s1" > "$W/keep.txt" 2>&1
+grep -q "lacks the checkpoints kept every 3 episodes" "$W/keep.txt" \
   || fail "a source without kept checkpoints was adopted"
 "$REPO/scripts/workflow.sh" "$W/keep.yaml" "$W/keep" > "$W/keep.txt" 2>&1 || { tail -n 30 "$W/keep.txt"; fail "keep workflow failed"; }
 for ep in 00003 00006; do
