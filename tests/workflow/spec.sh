@@ -2,7 +2,9 @@
 # CTest workflow_sweep_spec: expansion of the sweep specs (workflow/scripts/sweep.py prepare) and
 # its errors. critic_loss.yaml: 2 losses x seeds 0-9 = 20 runs named sac_env2-critic_loss=<loss>_s<seed>,
 # each with its two evals, resolved with --set (agent.critic_loss in the written config); the
-# Table II specs keep the names the report and figures read; bad specs exit 2 naming file and key.
+# Table II specs keep the names the report and figures read (table2_seeds: 32 runs); the mirror
+# sweep flies four tests and trains table2/sac_env2.yaml plus the augmentation only; bad specs
+# exit 2 naming file and key.
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 W=$(realpath -m "${1:?usage: spec.sh WORKDIR}")
@@ -31,6 +33,29 @@ $S prepare "$REPO/configs/sweeps/critic_loss.yaml" "$W/cl" --bin "$BIN" >/dev/nu
 $S prepare "$REPO/configs/sweeps/table2.yaml" "$W/t2" --bin "$BIN" --seeds 3 >/dev/null
 [ "$(grep -c '^train,' "$W/t2/manifest.csv")" = 12 ] && grep -q '^train,sac_env2_s2,table2/sac_env2.yaml,,2,train/sac_env2_s2,configs/sac_env2.yaml,eval/env2_air_water_sac_s2.h5 eval/env2_water_air_sac_s2.h5$' "$W/t2/manifest.csv" \
   || { cat "$W/t2/manifest.csv"; fail "table2 --seeds 3"; }
+# The 8-seed sweep: 4 trainings x seeds 0-7, Table II names, kept checkpoints every 100 episodes.
+$S prepare "$REPO/configs/sweeps/table2_seeds.yaml" "$W/t8" --bin "$BIN" >/dev/null
+[ "$(grep -c '^train,' "$W/t8/manifest.csv")" = 32 ] && grep -q '^train,ddpg_env1_s7,table2/ddpg_env1.yaml,,7,train/ddpg_env1_s7,configs/ddpg_env1.yaml,eval/env1_air_water_ddpg_s7.h5 eval/env1_water_air_ddpg_s7.h5$' "$W/t8/manifest.csv" \
+  || { cat "$W/t8/manifest.csv"; fail "table2_seeds"; }
+# The mirror sweep: augmented env-2 SAC, 4 seeds, each on both tests and their mirror images;
+# the plain config for unaugmented seeds trains exactly table2/sac_env2.yaml (tests aside).
+$S prepare "$REPO/configs/sweeps/mirror_sac_env2.yaml" "$W/mi" --bin "$BIN" >/dev/null
+[ "$(grep -c '^train,' "$W/mi/manifest.csv")" = 4 ] && grep -q '^train,sac_mirror_env2_s3,.*eval/env2_water_air_mirror_sac_s3.h5$' "$W/mi/manifest.csv" \
+  && grep -q 'mirror_augmentation: true' "$W/mi/configs/sac_mirror_env2.yaml" \
+  && grep -q 'water_air_mirror: {start: \[3.6, 2.4, -1.0\], target: \[0.0, 0.0, 2.5\]}' "$W/mi/configs/sac_mirror_env2.yaml" \
+  || { cat "$W/mi/manifest.csv"; fail "mirror_sac_env2"; }
+for c in table2/sac_env2 mirror/sac_env2_plain mirror/sac_env2; do
+  "$BIN" config show "$REPO/configs/experiments/$c.yaml" > "$W/$(basename "$(dirname "$c")")_$(basename "$c").yaml"
+done
+"$PY" - "$W/table2_sac_env2.yaml" "$W/mirror_sac_env2_plain.yaml" "$W/mirror_sac_env2.yaml" <<'EOF' || fail "mirror configs"
+import sys, yaml
+def train_part(p):
+    d = yaml.safe_load(open(p)); d["scenario"].pop("tests"); return d
+t2, plain, aug = (train_part(p) for p in sys.argv[1:])
+assert plain == t2, "mirror/sac_env2_plain.yaml trains differently from table2/sac_env2.yaml"
+aug["agent"]["mirror_augmentation"] = False
+assert aug == t2, "mirror/sac_env2.yaml differs from table2/sac_env2.yaml in more than the augmentation"
+EOF
 
 # Errors: exit 2, naming the file and the key.
 bad() {  # bad 'YAML' 'expected message part'
