@@ -2,9 +2,14 @@
 """Success maps of trained agents: `huauv eval --grid` for every finished run, one map per
 method and env over its seeds, and a summary of the fraction of the grid each solves.
 
-For each RUN_DIR (a `huauv train --out` directory; runs of scripts/seed_sweep.sh still training
-are skipped, see scripts/sweep_runs.py):
-  OUT/grid/<run>.h5        huauv eval CONFIG --checkpoint RUN/checkpoint.bin --seed S --grid SPEC
+A run is a RUN_DIR (a `huauv train --out` directory; runs of scripts/seed_sweep.sh or of the
+Snakemake workflow still training are skipped) or a policy file NAME.policy (`huauv
+export-policy`, e.g. models/*.policy: the runs of earlier sessions, whose directories are gone);
+see scripts/sweep_runs.py for the layouts, names and groups. Per run:
+  OUT/grid/<run>.h5        RUN_DIR: huauv eval CONFIG --checkpoint RUN/checkpoint.bin --seed S --grid SPEC
+                           (CONFIG the sweep's experiment config, else RUN/config.yaml)
+                           NAME.policy: huauv eval --policy NAME.policy --seed S --grid SPEC (its
+                           embedded config; the same trials as its checkpoint's grid)
 For each env of those runs, the Lee baseline on the same grid:
   OUT/grid/lee_env<N>.h5   huauv eval configs/experiments/table2/lee_env<N>_air_water.yaml --grid SPEC
 Then:
@@ -16,9 +21,12 @@ Then:
                            trial success %
   OUT/agent_maps.md        the same as Markdown tables
 
-Resumable: a complete grid file is reused (delete OUT/grid to run another grid spec).
+A run given twice (two of one name, or a RUN_DIR and a policy exported from it) is refused
+(exit 2, naming both). Resumable: a complete grid file is reused (delete OUT/grid to run another
+grid spec). A policy's grid file records no checkpoint (its `checkpoint` attribute is empty).
 
-Usage: agent_maps.py OUT RUN_DIR [RUN_DIR ...] [--grid SPEC] [--seed 1000] [--trials N]
+Usage: agent_maps.py OUT RUN [RUN ...] [--grid SPEC] [--seed 1000] [--trials N]
+  (RUN: a RUN_DIR or a .policy file, e.g. models/*.policy SWEEP/train/*)
 """
 import argparse
 import csv
@@ -44,11 +52,13 @@ def complete(path):
         return False
 
 
-def run_grid(binary, config, out, seed, spec, trials, checkpoint=None):
-    """Runs one grid evaluation unless OUT is complete already; True if it ran."""
+def run_grid(binary, config, out, seed, spec, trials, checkpoint=None, policy=None):
+    """Runs one grid evaluation unless OUT is complete already; True if it ran. A policy file
+    brings its own config (config None)."""
     if complete(out):
         return False
-    cmd = [binary, "eval", config, *(["--checkpoint", checkpoint] if checkpoint else []), "--seed", str(seed),
+    cmd = [binary, "eval", *([config] if config else []), *(["--checkpoint", checkpoint] if checkpoint else []),
+           *(["--policy", policy] if policy else []), "--seed", str(seed),
            f"--grid={spec}" if spec else "--grid", *(["--trials", str(trials)] if trials else []), "--out", out]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
@@ -119,7 +129,9 @@ def write_md(rows, path, command):
     for name in dict.fromkeys(r["run"] for r in rows if r["level"] == "run"):
         t = {r["direction"]: r["trial_success_pct"] for r in rows if r["run"] == name}
         lines.append(f"| {name} | {fmt(t.get('air_water'))} | {fmt(t.get('water_air'))} |")
-    lines += ["", "Command (a RUN_DIR is a `huauv train --out` directory; SWEEP/train/* is every run of `scripts/seed_sweep.sh SWEEP`, those still training skipped):", "", "```bash", command, "```", ""]
+    lines += ["", "Command (a RUN is a `huauv train --out` directory or a `huauv export-policy` file such as "
+              "models/*.policy; SWEEP/train/* is every run of `scripts/seed_sweep.sh SWEEP` or of the workflow, "
+              "those still training skipped):", "", "```bash", command, "```", ""]
     with open(path, "w") as f:
         f.write("\n".join(lines))
 
@@ -127,7 +139,7 @@ def write_md(rows, path, command):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("out")
-    ap.add_argument("runs", nargs="+", metavar="RUN_DIR")
+    ap.add_argument("runs", nargs="+", metavar="RUN", help="a RUN_DIR or a NAME.policy file")
     ap.add_argument("--grid", default="", help="GRIDSPEC of `huauv eval --grid` (default: its defaults)")
     ap.add_argument("--seed", type=int, default=1000, help="trial i of every pair uses seed S + i")
     ap.add_argument("--trials", type=int, help="trials per pair (default: the grid's, 3)")
@@ -135,14 +147,17 @@ def main(argv=None):
     a = ap.parse_args(argv)
     runs = sweep_runs.resolve_all(a.runs)
     if not runs:
-        sweep_runs.fail("agent_maps: no finished run among the RUN_DIRs")
+        sweep_runs.fail("agent_maps: no finished run among the RUN_DIRs and policy files")
     os.makedirs(os.path.join(a.out, "grid"), exist_ok=True)
     ran = 0
     groups, lee = {}, {}
     try:
         for r in runs:
             h5 = os.path.join(a.out, "grid", f"{r.name}.h5")
-            ran += run_grid(a.bin, r.config, h5, a.seed, a.grid, a.trials, os.path.join(r.path, "checkpoint.bin"))
+            if r.policy:
+                ran += run_grid(a.bin, None, h5, a.seed, a.grid, a.trials, policy=r.policy)
+            else:
+                ran += run_grid(a.bin, r.config, h5, a.seed, a.grid, a.trials, os.path.join(r.path, "checkpoint.bin"))
             groups.setdefault(r.group, []).append((r.name, r.seed, psm.read_grid(h5)))
         for env in sorted({r.env for r in runs if r.env is not None}):
             cfg = os.path.join(ROOT, "configs", "experiments", "table2", f"lee_env{env}_air_water.yaml")

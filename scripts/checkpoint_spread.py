@@ -1,9 +1,19 @@
 #!/usr/bin/python3
 """Spread of Table II success between training seeds and between the late checkpoints of one seed.
 
-For each finished RUN_DIR (see scripts/sweep_runs.py) it evaluates the last N kept checkpoints
-(train.keep_checkpoints_every) on both Table II tests with scripts/eval_kept_checkpoints.py
-(--trials trials from --seed, as Table II: 100 from 1000) into OUT/kept/<run>/, and writes
+Runs are given as RUN_DIRs and as per-run CSVs, in any mix:
+- RUN_DIR, each finished one (see scripts/sweep_runs.py): it evaluates the last N kept
+  checkpoints (train.keep_checkpoints_every) on both Table II tests with
+  scripts/eval_kept_checkpoints.py (--trials trials from --seed, as Table II: 100 from 1000) into
+  OUT/kept/<run>/;
+- RUN.csv, an argument ending in .csv: the kept_checkpoints.csv of such an evaluation, as
+  committed for runs whose directories are gone (results/kept_checkpoints/results_preset/<run>.csv).
+  Its last N episodes are used; its trials must be --trials, and it must have been flown from
+  --seed (the CSV does not record the seed; the committed ones are from 1000). The run is named
+  by the file (<run>.csv), and whether its final checkpoint is RUN/checkpoint.bin is taken from
+  the episodes of the shipped policy models/<run>.policy (models/manifest.csv), "—" without one.
+A run given twice (a RUN_DIR and a CSV of one name, or two of either) is refused (exit 2).
+It writes
   OUT/spread.csv   per group (<method>_env<N>) and test: the final checkpoint's success per seed,
                    its SD and range between seeds, and the SD and range of success over each
                    seed's last N checkpoints, averaged over the seeds
@@ -16,32 +26,67 @@ differences are the policy's, not new trial draws; the binomial SE sqrt(p(1 - p)
 row's mean success is given as the scale of trial-sampling noise for one fixed policy.
 
 Resumable (eval_kept_checkpoints.py reuses complete files).
-Usage: checkpoint_spread.py OUT RUN_DIR [RUN_DIR ...] [--last 5] [--trials 100] [--seed 1000]
+Usage: checkpoint_spread.py OUT RUN [RUN ...] [--last 5] [--trials 100] [--seed 1000]
+  (RUN: a RUN_DIR or a RUN.csv, e.g. results/kept_checkpoints/results_preset/*.csv SWEEP/train/*)
 """
 import argparse
 import csv
 import filecmp
 import math
 import os
+import re
 import subprocess
 import sys
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import sweep_runs  # noqa: E402
 
 DIRECTIONS = ("air_water", "water_air")
 
 
-def read_kept(path):
-    """{direction: [(episode, success %)]} of an eval_kept_checkpoints.py CSV, by episode."""
+def read_kept(path, trials=None):
+    """{direction: [(episode, success %)]} of an eval_kept_checkpoints.py CSV, by episode; exit 2
+    naming the file when it is not one, or (trials given) was flown with other trials."""
     out = {d: [] for d in DIRECTIONS}
-    with open(path) as f:
-        for r in csv.DictReader(f):
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        sweep_runs.fail(f"checkpoint_spread: {path}: cannot read ({e.strerror})")
+    need = ("episode", "direction", "trials", "success_pct")
+    if not rows or any(k not in rows[0] for k in need):
+        sweep_runs.fail(f"checkpoint_spread: {path}: not a kept_checkpoints.csv (needs rows with {', '.join(need)})")
+    for i, r in enumerate(rows, 2):
+        try:
+            if r["direction"] not in out:
+                raise ValueError(f"direction {r['direction']!r}")
+            if trials is not None and int(r["trials"]) != trials:
+                sweep_runs.fail(f"checkpoint_spread: {path} line {i}: {r['trials']} trials, not --trials {trials}")
             out[r["direction"]].append((int(r["episode"]), float(r["success_pct"])))
+        except (TypeError, ValueError) as e:
+            sweep_runs.fail(f"checkpoint_spread: {path} line {i}: {e}")
     return {d: sorted(v) for d, v in out.items()}
+
+
+def last_episodes(kept, n):
+    """The rows of the last N episodes, as eval_kept_checkpoints.py --last N keeps them."""
+    keep = set(sorted({e for v in kept.values() for e, _ in v})[-n:])
+    return {d: [(e, v) for e, v in s if e in keep] for d, s in kept.items()}
+
+
+def shipped_episodes(name):
+    """(episodes trained, policy path) of models/<name>.policy in models/manifest.csv, or None."""
+    path, policy = os.path.join(ROOT, "models", "manifest.csv"), f"models/{name}.policy"
+    if os.path.isfile(path):
+        with open(path, newline="") as f:
+            for r in csv.DictReader(f):
+                if r.get("policy") == policy:
+                    return int(r["episodes"]), policy
+    return None
 
 
 def sd(x):
@@ -76,18 +121,41 @@ def fmt(v):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("out")
-    ap.add_argument("runs", nargs="+", metavar="RUN_DIR")
+    ap.add_argument("runs", nargs="+", metavar="RUN", help="a RUN_DIR or a per-run kept_checkpoints CSV (RUN.csv)")
     ap.add_argument("--last", type=int, default=5, help="kept checkpoints per run, the last N (default 5)")
     ap.add_argument("--trials", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1000)
     a = ap.parse_args(argv)
     if a.last < 2:
         sweep_runs.fail(f"checkpoint_spread: --last {a.last}: need at least 2 checkpoints for a spread")
-    runs = sweep_runs.resolve_all(a.runs)
+    # Per run in the order given: (name, group, RUN_DIR Run or None for a CSV, CSV path or None).
+    runs = []
+    for arg in a.runs:
+        if arg.endswith(".csv"):
+            name = os.path.basename(arg)[:-len(".csv")]
+            m = re.fullmatch(r"(.+)_s\d+", name)
+            runs.append((name, m.group(1) if m else name, None, os.path.normpath(arg)))
+        elif arg.endswith(".policy"):
+            sweep_runs.fail(f"checkpoint_spread: {arg}: a policy file has no kept checkpoints; give the run's "
+                            "kept-checkpoint CSV (results/kept_checkpoints/results_preset/<run>.csv)")
+        else:
+            r = sweep_runs.resolve(arg)
+            if r is not None:
+                runs.append((r.name, r.group, r, None))
+    sweep_runs.check_distinct([(run.path if run else path, [name]) for name, _, run, path in runs])
     if not runs:
-        sweep_runs.fail("checkpoint_spread: no finished run among the RUN_DIRs")
+        sweep_runs.fail("checkpoint_spread: no finished run among the RUN_DIRs and CSVs")
     groups, kept_of, final_same = {}, {}, {}
-    for r in runs:
+    for name, group, r, path in runs:
+        if r is None:
+            kept = last_episodes(read_kept(path, a.trials), a.last)
+            kept_of[name] = kept
+            last = max(e for v in kept.values() for e, _ in v)
+            shipped = shipped_episodes(name)
+            final_same[name] = (last, "—" if shipped is None else
+                                f"{'yes' if shipped[0] == last else 'no'} ({shipped[1]}: {shipped[0]} episodes)")
+            groups.setdefault(group, []).append((name, kept))
+            continue
         out = os.path.join(a.out, "kept", r.name)
         cmd = ["/usr/bin/python3", os.path.join(HERE, "eval_kept_checkpoints.py"), r.path, "--out", out,
                "--config", r.config, "--last", str(a.last), "--trials", str(a.trials), "--seed", str(a.seed)]
@@ -97,10 +165,12 @@ def main(argv=None):
         kept = read_kept(os.path.join(out, "kept_checkpoints.csv"))
         kept_of[r.name] = kept
         last = max(e for v in kept.values() for e, _ in v)
-        final_same[r.name] = (last, filecmp.cmp(os.path.join(r.path, "checkpoints", f"ep{last:05d}.bin"),
-                                                os.path.join(r.path, "checkpoint.bin"), shallow=False))
+        same = filecmp.cmp(os.path.join(r.path, "checkpoints", f"ep{last:05d}.bin"),
+                           os.path.join(r.path, "checkpoint.bin"), shallow=False)
+        final_same[r.name] = (last, "yes" if same else "no")
         groups.setdefault(r.group, []).append((r.name, kept))
     rows = spread_rows(groups, a.trials)
+    os.makedirs(a.out, exist_ok=True)  # no RUN_DIR made OUT/kept/ when all runs are CSVs
 
     with open(os.path.join(a.out, "spread.csv"), "w", newline="") as f:
         w = csv.writer(f)
@@ -124,14 +194,18 @@ def main(argv=None):
                      f"{fmt(r['binomial_se'])} |")
     lines += ["", "Each run's success at its checkpoints (episode: success %):", "",
               "| run | test | checkpoints | final = checkpoint.bin |", "|---|---|---|---|"]
-    for r in runs:
-        last, same = final_same[r.name]
+    for name, _, _, _ in runs:
+        last, same = final_same[name]
         for d in DIRECTIONS:
-            pts = ", ".join(f"{e}: {v:.0f}" for e, v in kept_of[r.name][d])
-            lines.append(f"| {r.name} | {d.replace('_', ' → ')} | {pts} | ep{last:05d}: {'yes' if same else 'no'} |")
+            pts = ", ".join(f"{e}: {v:.0f}" for e, v in kept_of[name][d])
+            lines.append(f"| {name} | {d.replace('_', ' → ')} | {pts} | ep{last:05d}: {same} |")
     lines += ["", f"The binomial SE is sqrt(p(1 − p)/{a.trials}) at the row's mean success p over all its checkpoints.",
               "Every checkpoint flies the same trial seeds, so differences between checkpoints are the policy's.", "",
-              "Command (a RUN_DIR is a `huauv train --out` directory; SWEEP/train/* is every run of `scripts/seed_sweep.sh SWEEP`, those still training skipped):", "", "```bash",
+              "A run from a CSV (its directory gone) says whether its final checkpoint is checkpoint.bin by the "
+              "episodes its shipped policy was trained (models/manifest.csv); \"—\": no policy shipped.", "",
+              "Command (a RUN is a `huauv train --out` directory or a committed per-run CSV, "
+              "results/kept_checkpoints/results_preset/<run>.csv; SWEEP/train/* is every run of "
+              "`scripts/seed_sweep.sh SWEEP` or of the workflow, those still training skipped):", "", "```bash",
               "scripts/checkpoint_spread.py " + " ".join(argv if argv is not None else sys.argv[1:]), "```", ""]
     with open(os.path.join(a.out, "spread.md"), "w") as f:
         f.write("\n".join(lines))
