@@ -23,7 +23,7 @@ Then:
 
 A run given twice (two of one name, or a RUN_DIR and a policy exported from it) is refused
 (exit 2, naming both). Resumable: a complete grid file is reused (delete OUT/grid to run another
-grid spec). A policy's grid file records no checkpoint (its `checkpoint` attribute is empty).
+grid spec). A policy's grid file names the policy file in its `checkpoint` attribute.
 
 Usage: agent_maps.py OUT RUN [RUN ...] [--grid SPEC] [--seed 1000] [--trials N]
   (RUN: a RUN_DIR or a .policy file, e.g. models/*.policy SWEEP/train/*)

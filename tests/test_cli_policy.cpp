@@ -136,6 +136,33 @@ TEST_P(PolicyBitIdentity, EvalEqualsCheckpointEval) {
   EXPECT_EQ(f.get_attr_string("/", "policy"), "deterministic");
 }
 
+// `huauv eval --policy --grid` flies the grid as the checkpoint does, dataset for dataset, and
+// names the policy file it flew.
+TEST_P(PolicyBitIdentity, GridEqualsCheckpointGrid) {
+  const std::string method = GetParam();
+  const fs::path run_dir = trained(method), pol = exported(method);
+  const std::string proto = " --grid '{spacing: 3, trials: 1}' --seed 1000 --set task.max_steps=40";
+  const fs::path a = tmp(method + "_ckpt_grid.h5"), b = tmp(method + "_pol_grid.h5");
+  CmdResult r = run("eval " + (run_dir / "config.yaml").string() + " --checkpoint " +
+                    (run_dir / "checkpoint.bin").string() + proto + " --out " + a.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  r = run("eval --policy " + pol.string() + proto + " --out " + b.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  io::H5Reader fa(a.string()), fb(b.string());
+  ASSERT_EQ(fa.tables(), fb.tables());
+  int n = 0;
+  for (const auto& t : fa.tables())
+    for (const auto& d : fa.datasets(t)) {
+      const auto x = fa.read_f64_2d(t + "/" + d), y = fb.read_f64_2d(t + "/" + d);
+      ASSERT_EQ(x.data.size(), y.data.size()) << t << "/" << d;
+      EXPECT_EQ(std::memcmp(x.data.data(), y.data.data(), x.data.size() * sizeof(double)), 0) << t << "/" << d;
+      ++n;
+    }
+  EXPECT_GE(n, 10);
+  EXPECT_EQ(fb.get_attr_string("/", "checkpoint"), pol.string());
+  EXPECT_EQ(fa.get_attr_string("/", "checkpoint"), (run_dir / "checkpoint.bin").string());
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, PolicyBitIdentity, ::testing::Values("ddpg", "sac", "td3"));
 
 // Policy files carry the actor only: a 26-24-16-3 DDPG actor is 1123 float32 weights, and the

@@ -84,7 +84,7 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
                        "result would depend on the grid's order; evaluate a fixed policy");
     opt.seed = cmd.seed;
     opt.out = cmd.out;
-    opt.checkpoint = cmd.checkpoint;
+    opt.checkpoint = shipped ? cmd.policy : cmd.checkpoint;
     return run_grid_command(cfg, cmd, opt, policy, stop, out);
   }
   opt.trials = cmd.trials;
