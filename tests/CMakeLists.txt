@@ -95,6 +95,13 @@ add_test(NAME agent_maps_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/agent_maps_check.py ${CMAKE_BINARY_DIR}/agent_maps_check $<TARGET_FILE:huauv>)
 set_tests_properties(agent_maps_check PROPERTIES TIMEOUT 60)
 
+# scripts/table2_from_models.py on the shipped ddpg_env1_s2.policy (--no-lee): its eval files and
+# table2_seeds.csv rows equal its manifest rows, a rerun evaluates nothing, an unfinished file is
+# evaluated again, a manifest row it does not reproduce exits 1, bad input exits 2. About 7 s.
+add_test(NAME table2_from_models
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/table2_from_models_check.py ${CMAKE_BINARY_DIR}/table2_from_models $<TARGET_FILE:huauv>)
+set_tests_properties(table2_from_models PROPERTIES TIMEOUT 60)
+
 # `huauv report` on per-seed CSV fixtures: its statistics against values worked by hand and
 # against scipy.stats, the verdicts, refusals (exit 2) and the per-seed figures.
 add_test(NAME report_scipy
