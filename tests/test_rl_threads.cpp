@@ -67,7 +67,7 @@ TEST(GemmThreads, BitIdenticalForEveryThreadCount) {
   const Shape shapes[] = {
       {512, 256, 512}, {512, 256, 29}, {512, 512, 256}, {512, 29, 256}, {29, 512, 256},  // paper layers
       {128, 64, 128},  {130, 70, 300}, {65, 257, 513},  {64, 6, 4000},  {1000, 7, 300},   // edges
-      {40, 600, 100}};
+      {40, 600, 100},  {1024, 600, 300}};  // the last: row split over two column blocks of B
   Rng rng(5);
   GemmScratch s1, s2, s3;
   s2.set_threads(2);
@@ -98,7 +98,7 @@ TEST(GemmThreads, BitIdenticalForEveryThreadCount) {
       EXPECT_EQ(C[0].bottomRows(pad), C0.bottomRows(pad)) << where << ": wrote into the ldc padding";
       ++cases;
     }
-  EXPECT_EQ(cases, 44);
+  EXPECT_EQ(cases, 48);
 }
 
 // Whole updates: the same agent (seed, transitions) on 1, 2 and 3 threads, and one that switches
