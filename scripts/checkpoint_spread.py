@@ -7,7 +7,9 @@ Runs are given as RUN_DIRs and as per-run CSVs, in any mix:
   scripts/eval_kept_checkpoints.py (--trials trials from --seed, as Table II: 100 from 1000) into
   OUT/kept/<run>/;
 - RUN.csv, an argument ending in .csv: the kept_checkpoints.csv of such an evaluation, as
-  committed for runs whose directories are gone (results/kept_checkpoints/results_preset/<run>.csv).
+  committed for runs whose directories are gone (results/kept_checkpoints/results_preset/<run>.csv);
+  NAME=FILE.csv gives the run's name when the file is named otherwise (e.g.
+  sac_env2_s0=results/kept_checkpoints/sac_huber_env2/sac_huber_env2_s0.csv).
   Its last N episodes are used; its trials must be --trials, and it must have been flown from
   --seed (the CSV does not record the seed; the committed ones are from 1000). The run is named
   by the file (<run>.csv), and whether its final checkpoint is RUN/checkpoint.bin is taken from
@@ -121,7 +123,7 @@ def fmt(v):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("out")
-    ap.add_argument("runs", nargs="+", metavar="RUN", help="a RUN_DIR or a per-run kept_checkpoints CSV (RUN.csv)")
+    ap.add_argument("runs", nargs="+", metavar="RUN", help="a RUN_DIR or a per-run kept_checkpoints CSV (RUN.csv or NAME=FILE.csv)")
     ap.add_argument("--last", type=int, default=5, help="kept checkpoints per run, the last N (default 5)")
     ap.add_argument("--trials", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1000)
@@ -132,9 +134,12 @@ def main(argv=None):
     runs = []
     for arg in a.runs:
         if arg.endswith(".csv"):
-            name = os.path.basename(arg)[:-len(".csv")]
+            # NAME=FILE.csv names the run (a series kept under another experiment's file name)
+            name, _, path = arg.rpartition("=") if "=" in arg else (os.path.basename(arg)[:-len(".csv")], "", arg)
+            if not re.fullmatch(r"\w+", name):
+                sweep_runs.fail(f"checkpoint_spread: {arg}: run name {name!r} is not a name (letters, digits, _)")
             m = re.fullmatch(r"(.+)_s\d+", name)
-            runs.append((name, m.group(1) if m else name, None, os.path.normpath(arg)))
+            runs.append((name, m.group(1) if m else name, None, os.path.normpath(path)))
         elif arg.endswith(".policy"):
             sweep_runs.fail(f"checkpoint_spread: {arg}: a policy file has no kept checkpoints; give the run's "
                             "kept-checkpoint CSV (results/kept_checkpoints/results_preset/<run>.csv)")

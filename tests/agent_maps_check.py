@@ -257,6 +257,15 @@ with open(os.path.join(spread, "spread.md")) as f:
 assert "| ddpg_env1_s2 | air → water | 900: 100, 1000: 88 | ep01000: yes (models/ddpg_env1_s2.policy: 1000 episodes) |" in md, md
 assert "| ddpg_env1_s9 | water → air | 900: 100, 1000: 50 | ep01000: yes |" in md, md
 
+# NAME=FILE.csv: the same series under another file name counts as run NAME (same rows).
+other = os.path.join(csvs, "some_other_file.csv")
+shutil.copy(s2csv, other)
+r = run_ok(script("checkpoint_spread.py", spread, f"ddpg_env1_s2={other}", wf_s9, "--last", "2"))  # s9's files reused
+with open(os.path.join(spread, "spread.csv")) as f:
+    assert f.read().splitlines() == sp, "NAME=FILE.csv differs from the file named NAME.csv"
+r = subprocess.run(script("checkpoint_spread.py", os.path.join(out, "sp3"), f"bad-name={other}"), capture_output=True, text=True)
+assert r.returncode == 2 and "run name 'bad-name' is not a name" in r.stderr, (r.returncode, r.stderr)
+
 # Refusals, exit code 2 and the path named.
 r = subprocess.run(script("agent_maps.py", os.path.join(out, "m2"), tiny, policy, "--bin", "/bin/false"),
                    capture_output=True, text=True)
