@@ -29,6 +29,9 @@ import tempfile
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from table2_from_models import scores  # noqa: E402  (the manifest's score columns of an eval file)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIELDS = ["policy", "method", "env", "config", "train_seed", "episodes", "commit", "bytes", "sha256", "test",
           "trials", "seed", "success_pct", "t_air_mean", "t_air_std", "t_under_mean", "t_under_std",
@@ -86,17 +89,15 @@ def main():
                 if not np.array_equal(own["eval"][k][()], given["eval"][k][()]):
                     sys.exit(f"ship_models: {name} {test}: /eval/{k} differs between the embedded config and "
                              f"{config}: the run is not that config's experiment")
-            ta, tu, oc = own["eval/t_air"][()], own["eval/t_under"][()], own["eval/outcome"][()]
+            sc = scores(os.path.join(tmp, f"{name}_{test}.h5"))
             rows.append({
                 "policy": os.path.relpath(policy, ROOT), "method": method, "env": str(own.attrs["scenario"]),
                 "config": os.path.relpath(os.path.abspath(config), ROOT), "train_seed": train_seed,
                 "episodes": episodes, "commit": commit, "bytes": len(data),
-                "sha256": hashlib.sha256(data).hexdigest(), "test": test, "trials": len(ta), "seed": a.seed,
-                "success_pct": f"{100.0 * own['eval/success'][()].mean():.2f}",
-                # The population std, as `huauv eval` and `huauv report` print it.
-                "t_air_mean": f"{ta.mean():.4f}", "t_air_std": f"{ta.std():.4f}",
-                "t_under_mean": f"{tu.mean():.4f}", "t_under_std": f"{tu.std():.4f}",
-                "collisions": int((oc == 1).sum()), "timeouts": int((oc == 2).sum()),
+                "sha256": hashlib.sha256(data).hexdigest(), "test": test, "trials": sc["trials"], "seed": a.seed,
+                "success_pct": f"{sc['success_pct']:.2f}",
+                **{k: f"{sc[k]:.4f}" for k in ("t_air_mean", "t_air_std", "t_under_mean", "t_under_std")},
+                "collisions": sc["collisions"], "timeouts": sc["timeouts"],
                 "eval_seconds": f"{secs:.2f}"})
             print(f"{name} {test}: success {rows[-1]['success_pct']} %  t_air {rows[-1]['t_air_mean']}  "
                   f"t_under {rows[-1]['t_under_mean']}  ({secs:.2f} s)")

@@ -97,7 +97,7 @@ def read_manifest(models):
 
 
 def scores(path):
-    """The manifest's score columns of an eval file, computed as scripts/ship_models.py does."""
+    """The manifest's score columns of an eval file (scripts/ship_models.py writes them from this)."""
     with h5py.File(path, "r") as f:
         ta, tu = f["eval/t_air"][()], f["eval/t_under"][()]
         su, oc = f["eval/success"][()], f["eval/outcome"][()]
