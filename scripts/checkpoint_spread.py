@@ -20,6 +20,8 @@ It writes
                    its SD and range between seeds, and the SD and range of success over each
                    seed's last N checkpoints, averaged over the seeds
   OUT/spread.md    the same, with each run's success at each checkpoint
+  OUT/final_rank.csv  whether the final checkpoint ranks lower among the last N than chance
+                   would place it (final_rank_test), per test and over both
 
 The final checkpoint is the last kept one; the table says whether it is byte-identical to
 RUN/checkpoint.bin (it is when training ended on a kept episode). SDs are sample SDs (n - 1),
@@ -116,6 +118,43 @@ def spread_rows(groups, trials):
     return rows
 
 
+def final_rank_test(series):
+    """Is the final checkpoint worse than the others of its series? series: lists of success %,
+    in episode order (the last is the final). Series that do not vary are left out. Under the null
+    hypothesis that the final is exchangeable with the other checkpoints of its series (its
+    position a random one of the N), the final's mid-rank (1 = lowest) is each of the series' N
+    mid-ranks with probability 1/N, independently between series. Returns the number of varying
+    series; how many have the final at their minimum (ties included), that count's null mean and
+    exact P(count >= observed) (Poisson-binomial); and the sum of the finals' mid-ranks, its null
+    mean and exact one-sided P(sum <= observed), by convolution. None when no series varies."""
+    import scipy.stats
+    lowest_p, rank_dists, lowest, rank_sum = [], [], 0, 0.0
+    for v in series:
+        if len(v) < 2 or min(v) == max(v):
+            continue
+        ranks = scipy.stats.rankdata(v)  # mid-ranks of ties
+        lowest += v[-1] == min(v)
+        lowest_p.append(sum(x == min(v) for x in v) / len(v))
+        rank_sum += ranks[-1]
+        rank_dists.append([int(round(2 * r)) for r in ranks])  # doubled: integers
+    if not rank_dists:
+        return None
+    count = np.ones(1)  # distribution of the number of finals at their minimum
+    for q in lowest_p:
+        count = np.convolve(count, [1 - q, q])
+    total = np.ones(1)  # distribution of the doubled rank sum
+    for ranks in rank_dists:
+        d = np.zeros(max(ranks) + 1)
+        for r in ranks:
+            d[r] += 1 / len(ranks)
+        total = np.convolve(total, d)
+    obs2 = int(round(2 * rank_sum))
+    return dict(series=len(rank_dists), lowest=int(lowest), lowest_expected=float(sum(lowest_p)),
+                p_lowest=float(count[int(lowest):].sum()), rank_sum=float(rank_sum),
+                rank_sum_expected=float(sum(np.mean(r) / 2 for r in rank_dists)),
+                p_rank=float(total[:obs2 + 1].sum()))
+
+
 def fmt(v):
     return "—" if v is None else f"{v:.1f}"
 
@@ -204,6 +243,28 @@ def main(argv=None):
         for d in DIRECTIONS:
             pts = ", ".join(f"{e}: {v:.0f}" for e, v in kept_of[name][d])
             lines.append(f"| {name} | {d.replace('_', ' → ')} | {pts} | ep{last:05d}: {same} |")
+    tests = [(label, final_rank_test([[v for _, v in kept_of[name][d]] for name, _, _, _ in runs for d in ds]))
+             for label, ds in (("air → water", ("air_water",)), ("water → air", ("water_air",)), ("both", DIRECTIONS))]
+    with open(os.path.join(a.out, "final_rank.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["test", "varying_series", "final_lowest", "final_lowest_expected", "p_lowest",
+                    "final_rank_sum", "final_rank_sum_expected", "p_rank"])
+        for label, t in tests:
+            if t:
+                w.writerow([label, t["series"], t["lowest"], f"{t['lowest_expected']:.2f}", f"{t['p_lowest']:.2g}",
+                            f"{t['rank_sum']:.1f}", f"{t['rank_sum_expected']:.1f}", f"{t['p_rank']:.2g}"])
+    lines += ["", "Is the final checkpoint worse than the other late ones? Over each run's series (the table above)",
+              "that varies, the final's rank among its checkpoints (1 = lowest, ties at mid-rank), against the null",
+              "hypothesis that the final is exchangeable with the other checkpoints of its series. Exact one-sided",
+              "p-values: P(at least this many finals at their minimum) and P(a rank sum this low or lower). Checkpoints",
+              "of one run are neither independent nor free of trends, so this is a description of these series, not",
+              "a test of training in general (final_rank.csv).", "",
+              "| test | series that vary | finals at their minimum (null mean) | p | sum of final ranks (null mean) | p |",
+              "|---|---|---|---|---|---|"]
+    for label, t in tests:
+        if t:
+            lines.append(f"| {label} | {t['series']} | {t['lowest']} ({t['lowest_expected']:.1f}) | {t['p_lowest']:.2g} | "
+                         f"{t['rank_sum']:.1f} ({t['rank_sum_expected']:.1f}) | {t['p_rank']:.2g} |")
     lines += ["", f"The binomial SE is sqrt(p(1 − p)/{a.trials}) at the row's mean success p over all its checkpoints.",
               "Every checkpoint flies the same trial seeds, so differences between checkpoints are the policy's.", "",
               "A run from a CSV (its directory gone) says whether its final checkpoint is checkpoint.bin by the "
@@ -217,7 +278,12 @@ def main(argv=None):
     for r in rows:
         print(f"{r['group']:14s} {r['direction']:9s} seeds {r['seeds']}  final {[round(v) for v in r['final']]}  "
               f"between SD {fmt(r['between_sd'])}  within SD {fmt(r['within_sd'])} (range {fmt(r['within_range'])})")
-    print(f"wrote {a.out}/spread.csv and spread.md")
+    for label, t in tests:
+        if t:
+            print(f"final checkpoint, {label}: lowest in {t['lowest']} of {t['series']} varying series "
+                  f"(null {t['lowest_expected']:.1f}, p {t['p_lowest']:.2g}); rank sum {t['rank_sum']:.1f} "
+                  f"(null {t['rank_sum_expected']:.1f}, p {t['p_rank']:.2g})")
+    print(f"wrote {a.out}/spread.csv, spread.md and final_rank.csv")
     return 0
 
 

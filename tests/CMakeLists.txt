@@ -89,7 +89,7 @@ add_test(NAME plot_success_map_check
 
 # scripts/agent_maps.py (agent success maps over seeds, beside Lee) on hand-written grid files, of
 # run dirs (seed_sweep.sh and workflow layouts) and a tiny trained policy file, and
-# scripts/checkpoint_spread.py's spreads over a committed-style CSV and a run dir, against numbers
+# scripts/checkpoint_spread.py's spreads and final-checkpoint ranks over a committed-style CSV and a run dir, against numbers
 # worked by hand; a policy's grid against its checkpoint's (huauv eval); refusals (exit 2).
 add_test(NAME agent_maps_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/agent_maps_check.py ${CMAKE_BINARY_DIR}/agent_maps_check $<TARGET_FILE:huauv>)

@@ -17,7 +17,9 @@
   and a second call reuses it.
 - checkpoint_spread.spread_rows on two seeds' checkpoint series: SDs and ranges by hand; and
   checkpoint_spread.py over a per-run CSV (a run whose directory is gone) and a workflow-layout
-  RUN_DIR whose kept-checkpoint evaluations are hand-written files: spread.csv by hand.
+  RUN_DIR whose kept-checkpoint evaluations are hand-written files: spread.csv by hand;
+  checkpoint_spread.final_rank_test (is the final checkpoint the worst?): exact permutation
+  p-values worked by hand, and final_rank.csv of that run.
 - refusals with exit code 2: a RUN_DIR that is not a run, eval_kept_checkpoints.py --last 0,
   a run given as its dir and as its policy (by name, and by the policy's source when renamed),
   a policy whose name contradicts its payload, a run given as a CSV and as a dir, a policy given
@@ -196,6 +198,20 @@ assert math.isclose(r0["binomial_se"], 100 * math.sqrt(0.85 * 0.15 / 100))
 assert r1["direction"] == "water_air" and r1["seeds"] == 1 and r1["between_sd"] is None and r1["between_range"] is None
 assert r1["within_sd"] == 0.0 and r1["binomial_se"] == 0.0
 
+# The final checkpoint's rank. Series 1, 2, 3, 4, 0: the final is the unique minimum (null
+# probability 1/5, mid-rank 1 of 1..5); 5, 5, 5, 5, 5 does not vary and is left out; 3, 3, 1, 3, 1:
+# the final ties the minimum (null probability 2/5; mid-ranks 4, 4, 1.5, 4, 1.5, the final's 1.5).
+# Both finals at their minimum: P = 1/5 * 2/5 = 0.08, null mean 0.6. Rank sum 2.5, null mean 3 + 3;
+# P(sum <= 2.5) needs ranks 1 and 1.5: 1/5 * 2/5 = 0.08.
+t = checkpoint_spread.final_rank_test([[1, 2, 3, 4, 0], [5, 5, 5, 5, 5], [3, 3, 1, 3, 1]])
+assert t["series"] == 2 and t["lowest"] == 2 and math.isclose(t["lowest_expected"], 0.6), t
+assert math.isclose(t["p_lowest"], 0.08) and t["rank_sum"] == 2.5 and math.isclose(t["rank_sum_expected"], 6.0), t
+assert math.isclose(t["p_rank"], 0.08), t
+# A final at the top: 0, 50, 100 has rank 3, P(rank sum <= 3) = 1, none at the minimum (P = 1).
+t = checkpoint_spread.final_rank_test([[0, 50, 100]])
+assert t["lowest"] == 0 and t["p_lowest"] == 1.0 and t["rank_sum"] == 3.0 and math.isclose(t["p_rank"], 1.0), t
+assert checkpoint_spread.final_rank_test([[7, 7], [1]]) is None
+
 # The policy flown for real on a small grid: the same trials as its checkpoint's grid with the
 # experiment config, every dataset equal; the second call reuses both grid files.
 spec = "--grid={spacing: 3, trials: 1}"
@@ -256,6 +272,13 @@ with open(os.path.join(spread, "spread.md")) as f:
     md = f.read()
 assert "| ddpg_env1_s2 | air → water | 900: 100, 1000: 88 | ep01000: yes (models/ddpg_env1_s2.policy: 1000 episodes) |" in md, md
 assert "| ddpg_env1_s9 | water → air | 900: 100, 1000: 50 | ep01000: yes |" in md, md
+# Final ranks: air -> water s2 100 then 88 (lowest), s9 90 then 96: one of two at the minimum,
+# P(>= 1) = 1 - 1/4, rank sum 1 + 2 = 3 = the null mean, P(<= 3) = 3/4; water -> air only s9
+# varies (100, 50): P = 1/2 both ways; both: 2 of 3, P(>= 2) = 4/8, rank sum 4, P(<= 4) = 4/8.
+with open(os.path.join(spread, "final_rank.csv")) as f:
+    fr = f.read().splitlines()
+assert fr[1:] == ["air → water,2,1,1.00,0.75,3.0,3.0,0.75", "water → air,1,1,0.50,0.5,1.0,1.5,0.5",
+                  "both,3,2,1.50,0.5,4.0,4.5,0.5"], fr
 
 # NAME=FILE.csv: the same series under another file name counts as run NAME (same rows).
 other = os.path.join(csvs, "some_other_file.csv")
