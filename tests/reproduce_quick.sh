@@ -31,6 +31,12 @@ done
 for r in ddpg_env1 sac_env1 ddpg_env2 sac_env2; do
   [ -s "$OUT/train/${r}_s0/done.json" ] || { echo "no done marker for $r"; exit 1; }
 done
+# Snakemake's timing of every training and evaluation: one benchmark file a job (4 + 12), each a
+# header and one row whose wall seconds are positive.
+[ "$(ls "$OUT"/benchmarks/train/*.tsv | wc -l)" = 4 ] && [ "$(ls "$OUT"/benchmarks/eval/*.tsv | wc -l)" = 12 ] \
+  || { echo "benchmarks"; ls -R "$OUT/benchmarks"; exit 1; }
+awk 'FNR == 1 && $1 != "s" { bad = 1 } FNR == 2 && !($1 > 0) { bad = 1 } END { exit bad }' "$OUT"/benchmarks/*/*.tsv \
+  || { echo "benchmark files"; head "$OUT"/benchmarks/*/*.tsv; exit 1; }
 # Resumable: a second run finds every step up to date and runs nothing (Snakemake prints no job).
 t0=$(stat -c %Y "$OUT/table2.csv")
 "$(dirname "$0")/../scripts/reproduce_table2.sh" --quick --out "$OUT" > "$OUT/rerun.txt" 2>&1

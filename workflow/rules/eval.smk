@@ -22,6 +22,7 @@ rule eval:
     output: "eval/{ev}.h5"
     wildcard_constraints: ev=one_of(EVALS)
     log: "logs/eval/{ev}.log"
+    benchmark: "benchmarks/eval/{ev}.tsv"
     params: args=eval_args
     threads: 1
     resources: mem_mb=1000, runtime=60
@@ -39,6 +40,7 @@ rule eval_kept:
     output: "eval_kept/{kept}.h5"
     wildcard_constraints: kept=one_of(KEPT)
     log: "logs/eval_kept/{kept}.log"
+    benchmark: "benchmarks/eval_kept/{kept}.tsv"
     params:
         test=lambda w: KEPT[w.kept]["test"],
         ckpt=lambda w: f"train/{KEPT[w.kept]['run']}/checkpoints/ep{KEPT[w.kept]['episode']:05d}.bin",

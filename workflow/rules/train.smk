@@ -2,11 +2,14 @@
 # atomically after huauv finished: Snakemake deletes the outputs of an incomplete job before it
 # reruns it, and must never delete a checkpoint. A rerun after a kill, or a retry after SLURM's
 # time-limit signal (huauv checkpoints and exits 130), resumes from train/<run>/checkpoint.bin.
-# Each training's output goes to train/<run>/train.log, appended across resumes.
+# Each training's output goes to train/<run>/train.log, appended across resumes; Snakemake's
+# timing of the job to benchmarks/train/<run>.tsv.
 rule train:
     input: cfg=lambda w: config_file(RUNS[w.run]["config"])
     output: "train/{run}/done.json"
     wildcard_constraints: run=one_of(RUNS)
+    # Wall time, CPU time and peak memory of the job (of its last attempt, after a resume).
+    benchmark: "benchmarks/train/{run}.tsv"
     params:
         seed=lambda w: RUNS[w.run]["seed"],
         keep=lambda w: f"--keep-checkpoints-every {RUNS[w.run]['keep']}" if RUNS[w.run]["keep"] else "",
