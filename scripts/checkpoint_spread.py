@@ -43,6 +43,7 @@ import subprocess
 import sys
 
 import numpy as np
+import scipy.stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -127,7 +128,6 @@ def final_rank_test(series):
     series; how many have the final at their minimum (ties included), that count's null mean and
     exact P(count >= observed) (Poisson-binomial); and the sum of the finals' mid-ranks, its null
     mean and exact one-sided P(sum <= observed), by convolution. None when no series varies."""
-    import scipy.stats
     lowest_p, rank_dists, lowest, rank_sum = [], [], 0, 0.0
     for v in series:
         if len(v) < 2 or min(v) == max(v):
