@@ -144,10 +144,7 @@ def final_rank_test(series):
         count = np.convolve(count, [1 - q, q])
     total = np.ones(1)  # distribution of the doubled rank sum
     for ranks in rank_dists:
-        d = np.zeros(max(ranks) + 1)
-        for r in ranks:
-            d[r] += 1 / len(ranks)
-        total = np.convolve(total, d)
+        total = np.convolve(total, np.bincount(ranks) / len(ranks))
     obs2 = int(round(2 * rank_sum))
     return dict(series=len(rank_dists), lowest=int(lowest), lowest_expected=float(sum(lowest_p)),
                 p_lowest=float(count[int(lowest):].sum()), rank_sum=float(rank_sum),
@@ -245,14 +242,14 @@ def main(argv=None):
             lines.append(f"| {name} | {d.replace('_', ' → ')} | {pts} | ep{last:05d}: {same} |")
     tests = [(label, final_rank_test([[v for _, v in kept_of[name][d]] for name, _, _, _ in runs for d in ds]))
              for label, ds in (("air → water", ("air_water",)), ("water → air", ("water_air",)), ("both", DIRECTIONS))]
+    tests = [(label, t) for label, t in tests if t]  # a test none of whose series varies has no row
     with open(os.path.join(a.out, "final_rank.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["test", "varying_series", "final_lowest", "final_lowest_expected", "p_lowest",
                     "final_rank_sum", "final_rank_sum_expected", "p_rank"])
         for label, t in tests:
-            if t:
-                w.writerow([label, t["series"], t["lowest"], f"{t['lowest_expected']:.2f}", f"{t['p_lowest']:.2g}",
-                            f"{t['rank_sum']:.1f}", f"{t['rank_sum_expected']:.1f}", f"{t['p_rank']:.2g}"])
+            w.writerow([label, t["series"], t["lowest"], f"{t['lowest_expected']:.2f}", f"{t['p_lowest']:.2g}",
+                        f"{t['rank_sum']:.1f}", f"{t['rank_sum_expected']:.1f}", f"{t['p_rank']:.2g}"])
     lines += ["", "Is the final checkpoint worse than the other late ones? Over each run's series (the table above)",
               "that varies, the final's rank among its checkpoints (1 = lowest, ties at mid-rank), against the null",
               "hypothesis that the final is exchangeable with the other checkpoints of its series. Exact one-sided",
@@ -262,9 +259,8 @@ def main(argv=None):
               "| test | series that vary | finals at their minimum (null mean) | p | sum of final ranks (null mean) | p |",
               "|---|---|---|---|---|---|"]
     for label, t in tests:
-        if t:
-            lines.append(f"| {label} | {t['series']} | {t['lowest']} ({t['lowest_expected']:.1f}) | {t['p_lowest']:.2g} | "
-                         f"{t['rank_sum']:.1f} ({t['rank_sum_expected']:.1f}) | {t['p_rank']:.2g} |")
+        lines.append(f"| {label} | {t['series']} | {t['lowest']} ({t['lowest_expected']:.1f}) | {t['p_lowest']:.2g} | "
+                     f"{t['rank_sum']:.1f} ({t['rank_sum_expected']:.1f}) | {t['p_rank']:.2g} |")
     lines += ["", f"The binomial SE is sqrt(p(1 − p)/{a.trials}) at the row's mean success p over all its checkpoints.",
               "Every checkpoint flies the same trial seeds, so differences between checkpoints are the policy's.", "",
               "A run from a CSV (its directory gone) says whether its final checkpoint is checkpoint.bin by the "
@@ -279,10 +275,9 @@ def main(argv=None):
         print(f"{r['group']:14s} {r['direction']:9s} seeds {r['seeds']}  final {[round(v) for v in r['final']]}  "
               f"between SD {fmt(r['between_sd'])}  within SD {fmt(r['within_sd'])} (range {fmt(r['within_range'])})")
     for label, t in tests:
-        if t:
-            print(f"final checkpoint, {label}: lowest in {t['lowest']} of {t['series']} varying series "
-                  f"(null {t['lowest_expected']:.1f}, p {t['p_lowest']:.2g}); rank sum {t['rank_sum']:.1f} "
-                  f"(null {t['rank_sum_expected']:.1f}, p {t['p_rank']:.2g})")
+        print(f"final checkpoint, {label}: lowest in {t['lowest']} of {t['series']} varying series "
+              f"(null {t['lowest_expected']:.1f}, p {t['p_lowest']:.2g}); rank sum {t['rank_sum']:.1f} "
+              f"(null {t['rank_sum_expected']:.1f}, p {t['p_rank']:.2g})")
     print(f"wrote {a.out}/spread.csv, spread.md and final_rank.csv")
     return 0
 
