@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "common/rng.hpp"
+#include "rl/adam.hpp"
 #include "rl/agent.hpp"
 #include "rl/flops.hpp"
 #include "rl/gemm.hpp"
+#include "rl/sac.hpp"
 
 namespace {
 
@@ -46,6 +48,68 @@ void BM_Update(benchmark::State& state, Method m) {
 BENCHMARK_CAPTURE(BM_Update, ddpg, Method::ddpg)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Update, sac, Method::sac)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Update, td3, Method::td3)->Unit(benchmark::kMillisecond);
+
+// The stages of one SAC update at the paper's size, each timed on its own, so their GFLOP/s
+// can be set against BM_Gemm's (where the update loses against the roofline) and the
+// element-wise stages' GB/s against memory speed. Each stage is repeated on fixed inputs.
+enum class SacStage { targets, critic_loss, critic_adam, actor_loss, actor_adam, polyak };
+
+void BM_SacStage(benchmark::State& state, SacStage stage) {
+  using huauv::rl::Adam;
+  const huauv::AgentParams p;
+  const int n = p.batch_size;
+  Rng rng(7);
+  huauv::rl::SacLearner<float> L(p, kObs, kAct, n, rng);
+  std::vector<float> s(kObs * n), s2(kObs * n), a(kAct * n), r(n), done(n, 0.0f), y(n), eps(kAct * n),
+      eps2(kAct * n);
+  for (auto* v : {&s, &s2, &a, &r, &eps, &eps2})
+    for (auto& x : *v) x = static_cast<float>(rng.uniform(-1, 1));
+  Adam<float> critic_opt({{L.q1.params(), L.q1.grads(), L.q1.num_params()}, {L.q2.params(), L.q2.grads(), L.q2.num_params()}},
+                         p.critic_lr, p.grad_clip);
+  Adam<float> actor_opt({{L.actor.params(), L.actor.grads(), L.actor.num_params()}}, p.actor_lr, p.grad_clip);
+  L.targets(s2.data(), eps2.data(), r.data(), done.data(), n, 0.2f, 0.99f, y.data());
+  auto run = [&] {
+    switch (stage) {
+      case SacStage::targets: L.targets(s2.data(), eps2.data(), r.data(), done.data(), n, 0.2f, 0.99f, y.data()); break;
+      case SacStage::critic_loss: L.critic_loss(s.data(), a.data(), y.data(), n, huauv::rl::LossKind::mse); break;
+      case SacStage::critic_adam: critic_opt.step(); break;
+      case SacStage::actor_loss: L.actor_loss(s.data(), eps.data(), n, 0.2f); break;
+      case SacStage::actor_adam: actor_opt.step(); break;
+      case SacStage::polyak:
+        huauv::rl::polyak_update(L.q1_target.params(), L.q1.params(), L.q1.num_params(), 0.005);
+        huauv::rl::polyak_update(L.q2_target.params(), L.q2.params(), L.q2.num_params(), 0.005);
+        break;
+    }
+  };
+  for (int i = 0; i < 3; ++i) run();
+  for (auto _ : state) {
+    run();
+    benchmark::ClobberMemory();
+  }
+  const auto f = huauv::rl::update_stage_flops(Method::sac, p, kObs, kAct);
+  const double critic_params = static_cast<double>(L.q1.num_params() + L.q2.num_params());
+  // Bytes streamed: Adam reads parameter, gradient and both moments and writes three back;
+  // Polyak reads two arrays and writes one.
+  double flop = 0, bytes = 0;
+  switch (stage) {
+    case SacStage::targets: flop = f.targets; break;
+    case SacStage::critic_loss: flop = f.critic; break;
+    case SacStage::actor_loss: flop = f.actor; break;
+    case SacStage::critic_adam: bytes = 28.0 * critic_params; break;
+    case SacStage::actor_adam: bytes = 28.0 * static_cast<double>(L.actor.num_params()); break;
+    case SacStage::polyak: bytes = 12.0 * critic_params; break;
+  }
+  if (flop > 0)
+    state.counters["GFLOP/s"] = benchmark::Counter(flop * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  else
+    state.counters["GB/s"] = benchmark::Counter(bytes * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK_CAPTURE(BM_SacStage, targets, SacStage::targets)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SacStage, critic_loss, SacStage::critic_loss)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SacStage, critic_adam, SacStage::critic_adam)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SacStage, actor_loss, SacStage::actor_loss)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SacStage, actor_adam, SacStage::actor_adam)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SacStage, polyak, SacStage::polyak)->Unit(benchmark::kMillisecond);
 
 // C[512 x 256] = A[512 x 512] B[512 x 256]: the hidden-layer forward product.
 void BM_Gemm(benchmark::State& state) {

@@ -18,7 +18,10 @@ under no_grad, Adam uses foreach, grads are set to None. huauv's policy step bac
 sample through the one critic its min picked (fewer FLOPs than torch, same gradient).
 
 The roofline is the faster of the two GEMMs at the same thread count, measured in the same
-round; "of roofline" is huauv's FLOPs per update / time / that GEMM rate.
+round; "of roofline" is huauv's FLOPs per update / time / that GEMM rate. "of own GEMM, CPU
+time" is `huauv bench`'s roofline_ratio_cpu: the update against huauv's GEMM in rounds
+interleaved inside the bench, both on process CPU time, which does not move with the share of
+the machine the bench obtained (it still moves with what other processes do to caches).
 
 Refuses to run unless torch's BLAS is OpenBLAS (the library loaded for sgemm, and its
 openblas_get_config()). OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are removed from the environment
@@ -172,6 +175,7 @@ def main():
 
     load_before = sh(["uptime"]).strip()
     res = {}  # (who, threads) -> list of (ms per update, GEMM GFLOP/s)
+    cpu_roof = {}  # threads -> huauv's own roofline ratio on CPU time, per round
     gflop = None
     for rnd in range(args.rounds):
         order = [(w, t) for t in threads for w in ("huauv", "torch")]
@@ -186,6 +190,7 @@ def main():
                                    "--seconds", str(args.seconds)]))
                 gflop = j["sac"]["gflop_per_update"]
                 row = [j["sac"]["update_ms"], j["gemm_gflops"]]
+                cpu_roof.setdefault(t, []).append(j["sac"]["roofline_ratio_cpu"])
             else:
                 torch.set_num_threads(t)
                 set_blas_threads(t)
@@ -207,8 +212,8 @@ def main():
     print(f"load before: {load_before}\nload after:  {load_after}")
     print()
     print("| threads | huauv ms/update | torch ms/update | torch / huauv | huauv GEMM GFLOP/s | OpenBLAS GEMM GFLOP/s "
-          "| huauv GFLOP/s | of roofline | CPUs obtained huauv / torch |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| huauv GFLOP/s | of roofline | of own GEMM, CPU time | CPUs obtained huauv / torch |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for t in threads:
         h, p = res[("huauv", t)], res[("torch", t)]
         hm, pm = [x[0] for x in h], [x[0] for x in p]
@@ -219,6 +224,7 @@ def main():
         ratio = [b / a for a, b in zip(hm, pm)]
         print(f"| {t} | {rng(hm)} | {rng(pm)} | {rng(ratio, '{:.2f}')}x | {rng(hg, '{:.0f}')} | {rng(pg, '{:.0f}')} "
               f"| {gflop / (med(hm) * 1e-3):.0f} | {rng([100 * x for x in roof], '{:.0f}')} % "
+              f"| {rng([100 * x for x in cpu_roof[t]], '{:.0f}')} % "
               f"| {med([x[2] for x in h]):.2f} / {med([x[2] for x in p]):.2f} |")
     best_torch = min(med([x[0] for x in res[("torch", t)]]) for t in threads)
     print()

@@ -119,7 +119,7 @@ TEST(CliBench, JsonHasTheDocumentedKeys) {
   const CmdResult r = run("bench quick --json --seconds 0.05");
   ASSERT_EQ(r.rc, 0) << r.out;
   for (const char* k : {"\"ddpg\": {\"update_ms\"", "\"sac\": {\"update_ms\"", "\"td3\": {\"update_ms\"", "\"gflops\"",
-                        "\"gemm_gflops\"", "\"actor_infer_us\"", "\"env_steps_per_s\"", "\"roofline_ratio\""})
+                        "\"gemm_gflops\"", "\"actor_infer_us\"", "\"env_steps_per_s\"", "\"roofline_ratio\"", "\"roofline_ratio_cpu\""})
     EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
   const CmdResult t = run("bench quick --seconds 0.05");
   ASSERT_EQ(t.rc, 0);

@@ -421,6 +421,17 @@ TEST(Flops, HandCountedTinyNetworks) {
   const double s = 2 * (12 + 8), sf = 2 * 8;
   const double sac = n * ((s + 2 * c) + 2 * (c + c + cf) + (s + 2 * c + cf + 2 * 5 + s + sf));
   EXPECT_DOUBLE_EQ(update_flops(Method::sac, p, 3, 1), sac);
+  // ... and its stages: targets, critic loss and gradients, actor loss and gradients.
+  const UpdateFlops st = update_stage_flops(Method::sac, p, 3, 1);
+  EXPECT_DOUBLE_EQ(st.targets, n * (s + 2 * c));
+  EXPECT_DOUBLE_EQ(st.critic, n * 2 * (c + c + cf));
+  EXPECT_DOUBLE_EQ(st.actor, n * (s + 2 * c + cf + 2 * 5 + s + sf));
+  // TD3 (actor 3-4-1, one critic in the actor stage) averages its actor stage over the delay.
+  p.policy_delay = 2;
+  const UpdateFlops td3 = update_stage_flops(Method::td3, p, 3, 1);
+  EXPECT_DOUBLE_EQ(td3.actor, n * (a + c + cf + 2 * 5 + a + af) / 2);
+  EXPECT_DOUBLE_EQ(td3.targets, n * (a + 2 * c));
+  EXPECT_DOUBLE_EQ(td3.critic, n * 2 * (c + c + cf));
   // The paper preset is ~4.1 GFLOP per SAC update, ~2.7 per DDPG update.
   const AgentParams paper;
   EXPECT_NEAR(update_flops(Method::sac, paper) / 1e9, 4.12, 0.01);

@@ -1,7 +1,10 @@
 // `huauv bench`: update cost of DDPG, SAC and TD3 for the config's networks and batch, the
-// analytic GFLOP per update against a same-run GEMM roofline, batch-1 actor inference, and
+// analytic GFLOP per update against a same-run GEMM roofline (timed in rounds interleaved with
+// the updates), batch-1 actor inference, and
 // env steps/s (physics + controller + sensor, one thread) with a random policy.
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <vector>
 
@@ -20,22 +23,50 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Repeats f until `seconds` have passed (at least `min_reps` times); returns seconds per call.
+// CPU seconds of the whole process (every thread), so a ratio of two CPU-timed rates does not
+// move with how much of the machine the process obtained.
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Timed {
+  double seconds = 0, cpu_seconds = 0;
+  long reps = 0;
+  double per_call() const { return seconds / static_cast<double>(reps); }
+  double cpu_per_call() const { return cpu_seconds / static_cast<double>(reps); }
+};
+
+// Repeats f until `seconds` have passed (at least `min_reps` times).
 template <class F>
-double time_per_call(double seconds, int min_reps, F&& f) {
-  f();  // warm-up
-  int reps = 0;
+Timed time_calls(double seconds, long min_reps, F&& f) {
+  Timed t;
   const auto t0 = Clock::now();
-  while (reps < min_reps || since(t0) < seconds) {
+  const double c0 = process_cpu_seconds();
+  while (t.reps < min_reps || since(t0) < seconds) {
     f();
-    ++reps;
+    ++t.reps;
   }
-  return since(t0) / reps;
+  t.seconds = since(t0);
+  t.cpu_seconds = process_cpu_seconds() - c0;
+  return t;
+}
+
+// Rounds per method: each a GEMM slice and an update slice back to back. The roofline ratio is
+// the median over rounds of (update GFLOP/s) / (GEMM GFLOP/s of the same round), so a change
+// of load on a shared machine moves both sides of a ratio, not only one.
+constexpr int kRounds = 5;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
 struct MethodBench {
   const char* name;
-  double update_ms = 0, gflop = 0, gflops = 0, ratio = 0;
+  double update_ms = 0, gflop = 0, gflops = 0, ratio = 0, cpu_ratio = 0;
 };
 
 }  // namespace
@@ -51,10 +82,13 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
   for (auto& x : B) x = static_cast<float>(rng.uniform(-1, 1));
   rl::GemmScratch scratch;
   scratch.set_threads(cfg.compute.threads);
-  const double gemm_s = time_per_call(seconds * 0.5, 20, [&] {
+  auto gemm_call = [&] {
     rl::gemm(rl::Op::N, rl::Op::N, M, N, K, A.data(), M, B.data(), K, C.data(), M, false, scratch);
-  });
-  const double gemm_gflops = 2.0 * M * N * K / gemm_s * 1e-9;
+  };
+  const double gemm_flop = 2.0 * M * N * K;
+  gemm_call();  // warm-up
+  double gemm_time = 0;  // over every round of every method
+  long gemm_reps = 0;
 
   // Updates: a buffer filled with random transitions, warm-up passed.
   std::vector<MethodBench> methods = {{"ddpg"}, {"sac"}, {"td3"}};
@@ -72,17 +106,36 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
       for (auto& x : a) x = static_cast<float>(rng.uniform(-1, 1));
       agent->store(s.data(), a.data(), static_cast<float>(rng.uniform(-1, 1)), s2.data(), rng.uniform() < 0.05);
     }
-    const double per = time_per_call(seconds, 5, [&] { agent->update(); });
     MethodBench& mb = methods[i];
-    mb.update_ms = per * 1e3;
     mb.gflop = rl::update_flops(ms[i], p, kObsDim, kActDim) * 1e-9;
+    agent->update();  // warm-up
+    double update_time = 0;
+    long update_reps = 0;
+    std::vector<double> ratios, cpu_ratios;
+    for (int r = 0; r < kRounds; ++r) {
+      // the GEMM gets half of the updates' time over the three methods, as a single slice did
+      const Timed g = time_calls(seconds / (6.0 * kRounds), 4, gemm_call);
+      const Timed u = time_calls(seconds / kRounds, 1, [&] { agent->update(); });
+      gemm_time += g.seconds;
+      gemm_reps += g.reps;
+      update_time += u.seconds;
+      update_reps += u.reps;
+      ratios.push_back((mb.gflop * 1e9 / u.per_call()) / (gemm_flop / g.per_call()));
+      cpu_ratios.push_back((mb.gflop * 1e9 / u.cpu_per_call()) / (gemm_flop / g.cpu_per_call()));
+    }
+    const double per = update_time / static_cast<double>(update_reps);
+    mb.update_ms = per * 1e3;
     mb.gflops = mb.gflop / per;
-    mb.ratio = mb.gflops / gemm_gflops;
+    mb.ratio = median(ratios);
+    mb.cpu_ratio = median(cpu_ratios);
     if (ms[i] == cfg.method || (cfg.method == Method::lee && ms[i] == Method::ddpg)) {
       float act[kActDim];
-      infer_us = time_per_call(seconds * 0.2, 100, [&] { agent->act(s.data(), act, false); }) * 1e6;
+      agent->act(s.data(), act, false);  // warm-up
+      infer_us = time_calls(seconds * 0.2, 100, [&] { agent->act(s.data(), act, false); }).per_call() * 1e6;
     }
   }
+
+  const double gemm_gflops = gemm_flop * static_cast<double>(gemm_reps) / gemm_time * 1e-9;
 
   // Env steps/s with a uniformly random policy, one thread, restarting on episode end.
   NavEnv env(cfg);
@@ -107,8 +160,9 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
     out << "{\n";
     for (const auto& m : methods) {
       std::snprintf(buf, sizeof buf,
-                    "  \"%s\": {\"update_ms\": %.4f, \"gflop_per_update\": %.4f, \"gflops\": %.3f, \"roofline_ratio\": %.4f},\n",
-                    m.name, m.update_ms, m.gflop, m.gflops, m.ratio);
+                    "  \"%s\": {\"update_ms\": %.4f, \"gflop_per_update\": %.4f, \"gflops\": %.3f, \"roofline_ratio\": %.4f, "
+                    "\"roofline_ratio_cpu\": %.4f},\n",
+                    m.name, m.update_ms, m.gflop, m.gflops, m.ratio, m.cpu_ratio);
       out << buf;
     }
     std::snprintf(buf, sizeof buf,
@@ -130,10 +184,11 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
                   cfg.agent.critic_hidden.empty() ? 0 : cfg.agent.critic_hidden[0], cfg.agent.batch_size,
                   cfg.compute.threads);
     out << buf;
-    out << "method   ms/update   GFLOP/update   GFLOP/s   of GEMM roofline\n";
+    out << "method   ms/update   GFLOP/update   GFLOP/s   of GEMM roofline: wall, CPU time (medians of " << kRounds
+        << " interleaved rounds)\n";
     for (const auto& m : methods) {
-      std::snprintf(buf, sizeof buf, "%-8s %9.3f   %12.3f   %7.1f   %6.1f %%\n", m.name, m.update_ms, m.gflop, m.gflops,
-                    100 * m.ratio);
+      std::snprintf(buf, sizeof buf, "%-8s %9.3f   %12.3f   %7.1f   %6.1f %%, %5.1f %%\n", m.name, m.update_ms, m.gflop,
+                    m.gflops, 100 * m.ratio, 100 * m.cpu_ratio);
       out << buf;
     }
     std::snprintf(buf, sizeof buf,

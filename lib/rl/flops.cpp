@@ -26,35 +26,34 @@ double backward_input(const std::vector<double>& s, double n, double rows) {
 }
 }  // namespace
 
-double update_flops(Method m, const AgentParams& p, int obs_dim, int act_dim) {
+UpdateFlops update_stage_flops(Method m, const AgentParams& p, int obs_dim, int act_dim) {
   const double n = p.batch_size, A = act_dim;
   const auto critic = sizes(obs_dim + act_dim, p.critic_hidden, 1);
   switch (m) {
     case Method::ddpg: {
       const auto actor = sizes(obs_dim, p.actor_hidden, act_dim);
-      const double target = forward(actor, n) + forward(critic, n);
-      const double crit = forward(critic, n) + backward_params(critic, n);
-      const double act = forward(actor, n) + forward(critic, n) + backward_input(critic, n, A) + backward_params(actor, n);
-      return target + crit + act;
+      return {forward(actor, n) + forward(critic, n), forward(critic, n) + backward_params(critic, n),
+              forward(actor, n) + forward(critic, n) + backward_input(critic, n, A) + backward_params(actor, n)};
     }
     case Method::sac: {
       const auto actor = sizes(obs_dim, p.actor_hidden, 2 * act_dim);
-      const double target = forward(actor, n) + 2 * forward(critic, n);
-      const double crit = 2 * (forward(critic, n) + backward_params(critic, n));
       // each sample is backpropagated through the one critic its min picked
-      const double act = forward(actor, n) + 2 * forward(critic, n) + backward_input(critic, n, A) + backward_params(actor, n);
-      return target + crit + act;
+      return {forward(actor, n) + 2 * forward(critic, n), 2 * (forward(critic, n) + backward_params(critic, n)),
+              forward(actor, n) + 2 * forward(critic, n) + backward_input(critic, n, A) + backward_params(actor, n)};
     }
     case Method::td3: {
       const auto actor = sizes(obs_dim, p.actor_hidden, act_dim);
-      const double target = forward(actor, n) + 2 * forward(critic, n);
-      const double crit = 2 * (forward(critic, n) + backward_params(critic, n));
       const double act = forward(actor, n) + forward(critic, n) + backward_input(critic, n, A) + backward_params(actor, n);
-      return target + crit + act / p.policy_delay;
+      return {forward(actor, n) + 2 * forward(critic, n), 2 * (forward(critic, n) + backward_params(critic, n)),
+              act / p.policy_delay};
     }
     case Method::lee: break;
   }
-  return 0.0;
+  return {};
+}
+
+double update_flops(Method m, const AgentParams& p, int obs_dim, int act_dim) {
+  return update_stage_flops(m, p, obs_dim, act_dim).total();
 }
 
 double actor_inference_flops(Method m, const AgentParams& p, int obs_dim, int act_dim) {

@@ -7,7 +7,14 @@
 
 namespace huauv::rl {
 
-// FLOPs of one update() (TD3: averaged over policy_delay updates). Method::lee gives 0.
+// FLOPs of the three stages of one update(): the TD targets, the critic loss with its
+// gradients, the actor loss with its gradients (TD3: averaged over policy_delay updates).
+struct UpdateFlops {
+  double targets = 0, critic = 0, actor = 0;
+  double total() const { return targets + critic + actor; }
+};
+UpdateFlops update_stage_flops(Method m, const AgentParams& p, int obs_dim = 26, int act_dim = 3);
+// FLOPs of one update(), the sum of its stages. Method::lee gives 0.
 double update_flops(Method m, const AgentParams& p, int obs_dim = 26, int act_dim = 3);
 // FLOPs of one act() (batch-1 actor forward).
 double actor_inference_flops(Method m, const AgentParams& p, int obs_dim = 26, int act_dim = 3);
