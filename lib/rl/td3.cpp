@@ -33,9 +33,11 @@ Td3Learner<T>::Td3Learner(const AgentParams& p, int obs_dim, int act_dim, int ma
       obs_dim_(obs_dim),
       act_dim_(act_dim),
       scratch_(std::make_unique<GemmScratch>()),
+      c1_scratch_(std::make_unique<GemmScratch>()),
+      c2_scratch_(std::make_unique<GemmScratch>()),
       actor_ws_(actor, max_batch, scratch_.get()),
-      c1_ws_(q1, max_batch, scratch_.get()),
-      c2_ws_(q1, max_batch, scratch_.get()),
+      c1_ws_(q1, max_batch, c1_scratch_.get()),
+      c2_ws_(q1, max_batch, c2_scratch_.get()),
       act_ws_(actor, 1, scratch_.get()),
       a_(static_cast<std::size_t>(act_dim) * max_batch) {
   // Alg. 1: initialise critics and actor randomly, targets as copies.
@@ -64,8 +66,7 @@ void Td3Learner<T>::targets(const T* s2, const T* noise, const T* r, const T* do
   for (std::size_t i = 0; i < na; ++i) a_[i] = std::clamp(mu[i] + noise[i], T(-1), T(1));
   write_state_action(c1_ws_.input(), s2, obs_dim_, a_.data(), act_dim_, n);
   std::memcpy(c2_ws_.input(), c1_ws_.input(), sizeof(T) * (obs_dim_ + act_dim_) * n);
-  q1_target.forward(c1_ws_, n);
-  q2_target.forward(c2_ws_, n);
+  twin([&](int i) { (i == 0 ? q1_target : q2_target).forward(i == 0 ? c1_ws_ : c2_ws_, n); });
   // Alg. 1: y <- r + gamma min_{i=1,2} Q_theta'_i(s', a~) (bootstrap cut at terminals).
   const T* t1 = c1_ws_.output();
   const T* t2 = c2_ws_.output();
@@ -76,19 +77,21 @@ template <class T>
 T Td3Learner<T>::critic_loss(const T* s, const T* a, const T* y, int n, LossKind kind, T* mean_q) {
   write_state_action(c1_ws_.input(), s, obs_dim_, a, act_dim_, n);
   std::memcpy(c2_ws_.input(), c1_ws_.input(), sizeof(T) * (obs_dim_ + act_dim_) * n);
-  q1.forward(c1_ws_, n);
-  q2.forward(c2_ws_, n);
   // Alg. 1: theta_i <- argmin N^-1 sum (y - Q_theta_i(s, a))^2.
-  const T l1 = critic_loss_grad(c1_ws_.output(), y, n, kind, c1_ws_.grad_output());
-  const T l2 = critic_loss_grad(c2_ws_.output(), y, n, kind, c2_ws_.grad_output());
+  T l[2];
+  twin([&](int i) {
+    Mlp<T>& q = i == 0 ? q1 : q2;
+    MlpWorkspace<T>& ws = i == 0 ? c1_ws_ : c2_ws_;
+    q.forward(ws, n);
+    l[i] = critic_loss_grad(ws.output(), y, n, kind, ws.grad_output());
+    q.backward(ws, n, /*param_grads=*/true);  // leaves the outputs in place
+  });
   if (mean_q) {
     T m = 0;
     for (int j = 0; j < n; ++j) m += c1_ws_.output()[j];
     *mean_q = m / static_cast<T>(n);
   }
-  q1.backward(c1_ws_, n, /*param_grads=*/true);
-  q2.backward(c2_ws_, n, /*param_grads=*/true);
-  return l1 + l2;
+  return l[0] + l[1];
 }
 
 template <class T>

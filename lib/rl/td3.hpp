@@ -9,6 +9,7 @@
 #include "rl/agent.hpp"
 #include "rl/agent_util.hpp"
 #include "rl/mlp.hpp"
+#include "rl/thread_pool.hpp"
 #include "rl/noise.hpp"
 #include "rl/replay.hpp"
 
@@ -32,14 +33,30 @@ class Td3Learner {
 
   int obs_dim() const { return obs_dim_; }
   int act_dim() const { return act_dim_; }
-  // The GEMMs' threads (GemmScratch::set_threads): results are the same for every count.
+  // Threads of the update: with two or more, the twin critics' work runs side by side, one
+  // thread each, and the actor's products are split over all of them. Results are the same for
+  // every count (each critic computes what it computes alone; GemmScratch::set_threads).
   void set_threads(int threads) { scratch_->set_threads(threads); }
 
   Mlp<T> actor, q1, q2, actor_target, q1_target, q2_target;
 
  private:
   int obs_dim_, act_dim_;
-  std::unique_ptr<GemmScratch> scratch_;
+  // f(0) and f(1), the two critics' independent work: side by side on the actor's thread pool
+  // when it has one, else one after the other.
+  template <class F>
+  void twin(F&& f) {
+    if (scratch_->threads() >= 2) {
+      auto chunk = [&](int c, int) { f(c); };
+      scratch_->pool().run(2, chunk);
+    } else {
+      f(0);
+      f(1);
+    }
+  }
+
+  std::unique_ptr<GemmScratch> scratch_;  // the actor's products (threads: set_threads)
+  std::unique_ptr<GemmScratch> c1_scratch_, c2_scratch_;  // each critic's, always one thread
   MlpWorkspace<T> actor_ws_, c1_ws_, c2_ws_, act_ws_;
   std::vector<T> a_;
 };
