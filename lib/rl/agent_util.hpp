@@ -16,6 +16,7 @@
 #include "rl/noise.hpp"
 #include "rl/replay.hpp"
 #include "rl/serialize.hpp"
+#include "rl/thread_pool.hpp"
 
 namespace huauv::rl {
 
@@ -50,6 +51,42 @@ T critic_loss_grad(const T* q, const T* y, int n, LossKind kind, T* dq) {
     }
   }
   return loss * inv_n;
+}
+
+// f(0) and f(1), the twin critics' independent work (SAC, TD3): side by side on the thread pool
+// of `s` (the actor's products) when it has one, else one after the other. Each critic's
+// products then run on its own one-thread buffers, so it computes what it computes alone.
+template <class F>
+void run_twin(GemmScratch& s, F&& f) {
+  if (s.threads() >= 2) {
+    auto chunk = [&](int c, int) { f(c); };
+    s.pool().run(2, chunk);
+  } else {
+    f(0);
+    f(1);
+  }
+}
+
+// Both critics' loss and gradients (SAC, TD3): each critic forward on its workspace's input,
+// the loss against y, and backward with weight gradients; the two side by side (run_twin).
+// Returns the summed loss, and in *mean_q (when given) the mean of Q_1.
+template <class T>
+T twin_critic_loss(GemmScratch& s, Mlp<T>& q1, MlpWorkspace<T>& w1, Mlp<T>& q2, MlpWorkspace<T>& w2, const T* y,
+                   int n, LossKind kind, T* mean_q) {
+  T l[2];
+  run_twin(s, [&](int i) {
+    Mlp<T>& q = i == 0 ? q1 : q2;
+    MlpWorkspace<T>& ws = i == 0 ? w1 : w2;
+    q.forward(ws, n);
+    l[i] = critic_loss_grad(ws.output(), y, n, kind, ws.grad_output());
+    q.backward(ws, n, /*param_grads=*/true);  // leaves the outputs in place
+  });
+  if (mean_q) {
+    T m = 0;
+    for (int j = 0; j < n; ++j) m += w1.output()[j];
+    *mean_q = m / static_cast<T>(n);
+  }
+  return l[0] + l[1];
 }
 
 // std::invalid_argument unless the batch holds n transitions of these dims (update_on).

@@ -111,7 +111,7 @@ void SacLearner<T>::targets(const T* s2, const T* eps2, const T* r, const T* don
   // Q'_1(s', a'), Q'_2(s', a')
   write_state_action(c1_ws_.input(), s2, obs_dim_, a_.data(), act_dim_, n);
   std::memcpy(c2_ws_.input(), c1_ws_.input(), sizeof(T) * (obs_dim_ + act_dim_) * n);
-  twin([&](int i) { (i == 0 ? q1_target : q2_target).forward(i == 0 ? c1_ws_ : c2_ws_, n); });
+  run_twin(*scratch_, [&](int i) { (i == 0 ? q1_target : q2_target).forward(i == 0 ? c1_ws_ : c2_ws_, n); });
   const T* t1 = c1_ws_.output();
   const T* t2 = c2_ws_.output();
   // Soft Bellman backup (Sec. 4.2) with clipped double-Q (Fujimoto 2018):
@@ -125,20 +125,7 @@ T SacLearner<T>::critic_loss(const T* s, const T* a, const T* y, int n, LossKind
   write_state_action(c1_ws_.input(), s, obs_dim_, a, act_dim_, n);
   std::memcpy(c2_ws_.input(), c1_ws_.input(), sizeof(T) * (obs_dim_ + act_dim_) * n);
   // J_Q of Sec. 4.2 up to its factor 1/2 (irrelevant under Adam): E[(Q_i(s, a) - y)^2].
-  T l[2];
-  twin([&](int i) {
-    Mlp<T>& q = i == 0 ? q1 : q2;
-    MlpWorkspace<T>& ws = i == 0 ? c1_ws_ : c2_ws_;
-    q.forward(ws, n);
-    l[i] = critic_loss_grad(ws.output(), y, n, kind, ws.grad_output());
-    q.backward(ws, n, /*param_grads=*/true);  // leaves the outputs in place
-  });
-  if (mean_q) {
-    T m = 0;
-    for (int j = 0; j < n; ++j) m += c1_ws_.output()[j];
-    *mean_q = m / static_cast<T>(n);
-  }
-  return l[0] + l[1];
+  return twin_critic_loss(*scratch_, q1, c1_ws_, q2, c2_ws_, y, n, kind, mean_q);
 }
 
 template <class T>
@@ -149,7 +136,7 @@ T SacLearner<T>::actor_loss(const T* s, const T* eps, int n, T alpha, T* mean_lo
   squash(actor_ws_, eps, n, a_.data(), logp_.data());
   write_state_action(c1_ws_.input(), s, obs_dim_, a_.data(), A, n);
   std::memcpy(c2_ws_.input(), c1_ws_.input(), sizeof(T) * (obs_dim_ + A) * n);
-  twin([&](int i) { (i == 0 ? q1 : q2).forward(i == 0 ? c1_ws_ : c2_ws_, n); });
+  run_twin(*scratch_, [&](int i) { (i == 0 ? q1 : q2).forward(i == 0 ? c1_ws_ : c2_ws_, n); });
   const T* v1 = c1_ws_.output();
   const T* v2 = c2_ws_.output();
   // J_pi of Sec. 4.2 with the reparameterised a~: J = 1/n sum alpha log pi - min_i Q_i.
@@ -181,7 +168,7 @@ T SacLearner<T>::actor_loss(const T* s, const T* eps, int n, T alpha, T* mean_lo
         dq_da_[static_cast<std::size_t>(idx[i]) * A + k] = dx[static_cast<std::size_t>(i) * rows + obs_dim_ + k];
   };
   // (the two write disjoint columns of dq_da_)
-  twin([&](int i) { i == 0 ? through(q1, c1_ws_, idx1_.data(), m1) : through(q2, c2_ws_, idx2_.data(), m2); });
+  run_twin(*scratch_, [&](int i) { i == 0 ? through(q1, c1_ws_, idx1_.data(), m1) : through(q2, c2_ws_, idx2_.data(), m2); });
   // Chain rule through a = tanh(u), u = mean + std eps, std = exp(clamp(raw log_std)):
   //   d log pi / du = 2 tanh(u) (from -log(1 - tanh^2 u)),  d log pi / d log_std = -1 (direct),
   //   du/dmean = 1, du/dlog_std = std eps.

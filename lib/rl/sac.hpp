@@ -9,7 +9,6 @@
 #include "rl/agent.hpp"
 #include "rl/agent_util.hpp"
 #include "rl/mlp.hpp"
-#include "rl/thread_pool.hpp"
 #include "rl/replay.hpp"
 
 namespace huauv::rl {
@@ -51,19 +50,6 @@ class SacLearner {
   Mlp<T> actor, q1, q2, q1_target, q2_target;
 
  private:
-  // f(0) and f(1), the two critics' independent work: side by side on the actor's thread pool
-  // when it has one, else one after the other.
-  template <class F>
-  void twin(F&& f) {
-    if (scratch_->threads() >= 2) {
-      auto chunk = [&](int c, int) { f(c); };
-      scratch_->pool().run(2, chunk);
-    } else {
-      f(0);
-      f(1);
-    }
-  }
-
   // From the actor's outputs (already forwarded on n columns of ws) and eps: a = tanh(u),
   // u = mean + exp(log_std) eps, and log pi(a|s) with the tanh correction (Appendix C).
   void squash(MlpWorkspace<T>& ws, const T* eps, int n, T* a, T* logp);

@@ -66,7 +66,7 @@ void Td3Learner<T>::targets(const T* s2, const T* noise, const T* r, const T* do
   for (std::size_t i = 0; i < na; ++i) a_[i] = std::clamp(mu[i] + noise[i], T(-1), T(1));
   write_state_action(c1_ws_.input(), s2, obs_dim_, a_.data(), act_dim_, n);
   std::memcpy(c2_ws_.input(), c1_ws_.input(), sizeof(T) * (obs_dim_ + act_dim_) * n);
-  twin([&](int i) { (i == 0 ? q1_target : q2_target).forward(i == 0 ? c1_ws_ : c2_ws_, n); });
+  run_twin(*scratch_, [&](int i) { (i == 0 ? q1_target : q2_target).forward(i == 0 ? c1_ws_ : c2_ws_, n); });
   // Alg. 1: y <- r + gamma min_{i=1,2} Q_theta'_i(s', a~) (bootstrap cut at terminals).
   const T* t1 = c1_ws_.output();
   const T* t2 = c2_ws_.output();
@@ -78,20 +78,7 @@ T Td3Learner<T>::critic_loss(const T* s, const T* a, const T* y, int n, LossKind
   write_state_action(c1_ws_.input(), s, obs_dim_, a, act_dim_, n);
   std::memcpy(c2_ws_.input(), c1_ws_.input(), sizeof(T) * (obs_dim_ + act_dim_) * n);
   // Alg. 1: theta_i <- argmin N^-1 sum (y - Q_theta_i(s, a))^2.
-  T l[2];
-  twin([&](int i) {
-    Mlp<T>& q = i == 0 ? q1 : q2;
-    MlpWorkspace<T>& ws = i == 0 ? c1_ws_ : c2_ws_;
-    q.forward(ws, n);
-    l[i] = critic_loss_grad(ws.output(), y, n, kind, ws.grad_output());
-    q.backward(ws, n, /*param_grads=*/true);  // leaves the outputs in place
-  });
-  if (mean_q) {
-    T m = 0;
-    for (int j = 0; j < n; ++j) m += c1_ws_.output()[j];
-    *mean_q = m / static_cast<T>(n);
-  }
-  return l[0] + l[1];
+  return twin_critic_loss(*scratch_, q1, c1_ws_, q2, c2_ws_, y, n, kind, mean_q);
 }
 
 template <class T>

@@ -9,7 +9,6 @@
 #include "rl/agent.hpp"
 #include "rl/agent_util.hpp"
 #include "rl/mlp.hpp"
-#include "rl/thread_pool.hpp"
 #include "rl/noise.hpp"
 #include "rl/replay.hpp"
 
@@ -42,19 +41,6 @@ class Td3Learner {
 
  private:
   int obs_dim_, act_dim_;
-  // f(0) and f(1), the two critics' independent work: side by side on the actor's thread pool
-  // when it has one, else one after the other.
-  template <class F>
-  void twin(F&& f) {
-    if (scratch_->threads() >= 2) {
-      auto chunk = [&](int c, int) { f(c); };
-      scratch_->pool().run(2, chunk);
-    } else {
-      f(0);
-      f(1);
-    }
-  }
-
   std::unique_ptr<GemmScratch> scratch_;  // the actor's products (threads: set_threads)
   std::unique_ptr<GemmScratch> c1_scratch_, c2_scratch_;  // each critic's, always one thread
   MlpWorkspace<T> actor_ws_, c1_ws_, c2_ws_, act_ws_;
