@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "common/fewseed_stats.hpp"
 #include "common/rng.hpp"
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
@@ -60,8 +61,7 @@ constexpr int kRounds = 5;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  const std::size_t h = v.size() / 2;
-  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+  return stats::quantile_sorted(v, 0.5);
 }
 
 struct MethodBench {
