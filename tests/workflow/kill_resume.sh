@@ -3,7 +3,8 @@
 # a checkpoint every 2) is SIGKILLed as a whole process group (Snakemake and both trainings) at a
 # random moment inside training, then rerun. The rerun must resume each interrupted training
 # from its checkpoint (config.yaml records "# resumed at episode N", N > 0), and every HDF5
-# dataset of the result (trainings and evals) must equal an uninterrupted run's bit for bit.
+# dataset of the result (trainings and evals) must equal an uninterrupted run's bit for bit. The
+# reference trains on 1 thread and the rerun resumes on 2 (--set-threads train=2).
 # The moment: once the first checkpoint exists, a further delay drawn uniformly from
 # [0, 70 %] of the reference's shorter training time; printed with its seed. A draw after which the
 # rerun resumed no training mid-way is drawn again (up to 4 times), so the test cannot pass without a resume.
@@ -52,6 +53,9 @@ for r in sys.argv[2:]:
 print(f"{min(ds):.2f}")
 PYEOF
 )
+for r in $RUNS; do
+  grep -q '^== .* start threads 1$' "$W/ref/train/$r/train.log" || fail "$r: the reference did not train on 1 thread"
+done
 echo "kill_resume: reference: shorter training ${d_train} s, workflow ${t_train} s"
 
 interrupted=""
@@ -74,13 +78,15 @@ for attempt in 1 2 3 4; do
   left=$(pgrep -f -- "$K/" || true)
   [ -z "$left" ] || fail "processes of the killed run still alive: $left"
   echo "kill_resume: attempt $attempt: SIGKILL to the workflow's process group ${delay} s after the first checkpoint"
-  # Rerun: Snakemake's lock from the killed run is removed (--unlock), unfinished work reruns.
-  flow "$K" --unlock > "$W/resume$attempt.log" 2>&1 || { tail -n 30 "$W/resume$attempt.log"; fail "resumed workflow failed"; }
+  # Rerun: Snakemake's lock from the killed run is removed (--unlock), unfinished work reruns,
+  # its trainings on 2 threads (the reference ran on 1: results are the same for every count).
+  flow "$K" --unlock -- --set-threads train=2 > "$W/resume$attempt.log" 2>&1 || { tail -n 30 "$W/resume$attempt.log"; fail "resumed workflow failed"; }
   # Interrupted: the rerun resumed the training from a checkpoint before its last episode.
   for r in $RUNS; do
     ep=$(sed -n 's/^# resumed at episode \([0-9]*\).*/\1/p' "$K/train/$r/config.yaml" | tail -n 1)
     if [ -n "$ep" ] && [ "$ep" -gt 0 ] && [ "$ep" -lt $EPISODES ]; then
       grep -q -- "--resume" "$K/train/$r/train.log" || fail "$r: train.log shows no --resume attempt"
+      grep -q '^== .* --resume threads 2$' "$K/train/$r/train.log" || fail "$r: train.log shows no resume on 2 threads"
       $PY -c "import json,sys; d=json.load(open('$K/train/$r/done.json')); sys.exit(0 if d['resumed_at'] == [$ep] and d['episodes_completed'] == $EPISODES else 1)" \
         || fail "$r: done.json $(cat "$K/train/$r/done.json")"
       interrupted+=" $r"

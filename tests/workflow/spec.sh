@@ -3,8 +3,9 @@
 # its errors. critic_loss.yaml: 2 losses x seeds 0-9 = 20 runs named sac_env2-critic_loss=<loss>_s<seed>,
 # each with its two evals, resolved with --set (agent.critic_loss in the written config); the
 # Table II specs keep the names the report and figures read (table2_seeds: 32 runs); the mirror
-# sweep flies four tests and trains table2/sac_env2.yaml plus the augmentation only; bad specs
-# exit 2 naming file and key.
+# sweep flies four tests and trains table2/sac_env2.yaml plus the augmentation only; the
+# trainings' threads come from resources.threads or the experiment's threads (default 1); bad
+# specs exit 2 naming file and key.
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 W=$(realpath -m "${1:?usage: spec.sh WORKDIR}")
@@ -57,6 +58,24 @@ aug["agent"]["mirror_augmentation"] = False
 assert aug == t2, "mirror/sac_env2.yaml differs from table2/sac_env2.yaml in more than the augmentation"
 EOF
 
+# Threads of the trainings: resources.threads for all, an experiment's threads: for its own, else 1.
+cat > "$W/threads.yaml" <<'YAML'
+resources: {threads: 2}
+experiments:
+  - {name: a, experiment: table2/quick/ddpg_env1.yaml}
+  - {name: b, experiment: table2/quick/sac_env1.yaml, threads: 3}
+YAML
+printf 'experiments: [{experiment: table2/quick/ddpg_env1.yaml}]\n' > "$W/threads1.yaml"
+"$PY" - "$REPO/workflow/scripts" "$W" "$BIN" <<'EOF' || fail "threads of the trainings"
+import sys
+sys.path.insert(0, sys.argv[1])
+import sweep
+runs = sweep.expand(f"{sys.argv[2]}/threads.yaml", sys.argv[3])["runs"]
+assert {r: v["threads"] for r, v in runs.items()} == {"a_s0": 2, "b_s0": 3}, runs
+runs = sweep.expand(f"{sys.argv[2]}/threads1.yaml", sys.argv[3])["runs"]
+assert [v["threads"] for v in runs.values()] == [1], runs
+EOF
+
 # Errors: exit 2, naming the file and the key.
 bad() {  # bad 'YAML' 'expected message part'
   printf '%s\n' "$1" > "$W/bad.yaml"
@@ -83,4 +102,7 @@ bad "$E
 grid: {agent.nope: [1]}" "agent.nope"
 bad "$E
 trials: 0" "trials must be a positive integer"
+bad 'experiments: [{experiment: table2/quick/ddpg_env1.yaml, threads: 0}]' "experiments[0]: threads must be a positive integer, not 0"
+bad "$E
+resources: {threads: 257}" "threads must be in [1, 256]"
 echo "sweep_spec: PASS"

@@ -13,13 +13,16 @@ rule train:
     params:
         seed=lambda w: RUNS[w.run]["seed"],
         keep=lambda w: f"--keep-checkpoints-every {RUNS[w.run]['keep']}" if RUNS[w.run]["keep"] else "",
-    threads: 1
+    # The spec's threads (default 1), or --set-threads train=N; Snakemake caps it at --cores, and
+    # SLURM's --cpus-per-task follows it. It wins over the config's compute.threads. No part of a
+    # run's identity: results are the same for every thread count.
+    threads: lambda w: RUNS[w.run]["threads"]
     resources:
         mem_mb=lambda w: RUNS[w.run]["mem_mb"],
         runtime=lambda w: RUNS[w.run]["runtime"],
     shell:
         "d=train/{wildcards.run}; resume=; if [ -e $d/checkpoint.bin ]; then resume=--resume; fi; "
-        "echo \"== $(date -u +%FT%TZ) $(hostname -s) pid $$ ${{resume:-start}}\" >> $d/train.log; "
-        "{BIN:q} train {input.cfg:q} --out $d --seed {params.seed} $resume {params.keep} >> $d/train.log 2>&1 "
+        "echo \"== $(date -u +%FT%TZ) $(hostname -s) pid $$ ${{resume:-start}} threads {threads}\" >> $d/train.log; "
+        "{BIN:q} train {input.cfg:q} --out $d --seed {params.seed} --threads {threads} $resume {params.keep} >> $d/train.log 2>&1 "
         "|| {{ rc=$?; echo \"train {wildcards.run}: huauv exited $rc; log $d/train.log:\" >&2; tail -n 5 $d/train.log >&2; exit $rc; }}; "
         "{PY} {SWEEP_PY:q} done $d"

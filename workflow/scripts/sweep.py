@@ -36,10 +36,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 EXPERIMENTS = os.path.join(ROOT, "configs", "experiments")
 SPEC_KEYS = {"seeds", "tests", "trials", "eval_seed", "run_name", "eval_name", "figures", "experiments",
              "baselines", "grid", "resources", "keep_checkpoints_every", "reuse"}
-EXP_KEYS = {"name", "experiment", "set", "runtime", "mem_mb"}  # plus free name fields (method, env)
+EXP_KEYS = {"name", "experiment", "set", "runtime", "mem_mb", "threads"}  # plus free name fields (method, env)
 BASELINE_KEYS = {"experiment", "eval_name", "set", "tests"}
 DEFAULT_RUNTIME_MIN = 60
 DEFAULT_MEM_MB = 1000
+MAX_THREADS = 256  # huauv's bound on --threads
 
 
 class SpecError(Exception):
@@ -171,8 +172,8 @@ def expand(spec_path, bin_, seeds=None):
     eval_seed = positive_int(spec, "eval_seed", 1000, where)
     keep = positive_int(spec, "keep_checkpoints_every", 0, where)
     res = spec.get("resources") or {}
-    if not isinstance(res, dict) or set(res) - {"runtime", "mem_mb"}:
-        raise SpecError(f"{where}: resources takes runtime (minutes) and mem_mb")
+    if not isinstance(res, dict) or set(res) - {"runtime", "mem_mb", "threads"}:
+        raise SpecError(f"{where}: resources takes runtime (minutes), mem_mb and threads")
     run_tpl = spec.get("run_name", "{name}{overrides}_s{seed}")
     eval_tpl = spec.get("eval_name", "{run}_{test}")
     points = grid_points(spec.get("grid"), where)
@@ -204,9 +205,12 @@ def expand(spec_path, bin_, seeds=None):
         name = str(e.get("name", os.path.splitext(os.path.basename(exp))[0]))
         runtime = e.get("runtime", res.get("runtime", DEFAULT_RUNTIME_MIN))
         mem = e.get("mem_mb", res.get("mem_mb", DEFAULT_MEM_MB))
-        for k, v in (("runtime", runtime), ("mem_mb", mem)):
+        threads = e.get("threads", res.get("threads", 1))
+        for k, v in (("runtime", runtime), ("mem_mb", mem), ("threads", threads)):
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise SpecError(f"{w}: {k} must be a positive integer, not {v!r}")
+        if threads > MAX_THREADS:
+            raise SpecError(f"{w}: threads must be in [1, {MAX_THREADS}] (huauv's compute.threads), not {threads}")
         fields0 = {k: v for k, v in e.items() if k not in EXP_KEYS}
         for point in points:
             sets = list(extra.items()) + point
@@ -221,7 +225,7 @@ def expand(spec_path, bin_, seeds=None):
                     raise SpecError(f"{where}: run_name {run_tpl!r} gives {run!r} twice; add {{overrides}} or {{seed}}")
                 plan["runs"][run] = {"config": cid, "seed": seed, "experiment": e["experiment"],
                                      "overrides": ";".join(f"{k}={set_value(v)}" for k, v in sets),
-                                     "runtime": runtime, "mem_mb": mem, "keep": keep, "evals": []}
+                                     "runtime": runtime, "mem_mb": mem, "threads": threads, "keep": keep, "evals": []}
                 for t in tests:
                     ev = fmt(eval_tpl, dict(fields, run=run, test=t), f"{where}: eval_name")
                     if ev in plan["evals"]:
