@@ -30,6 +30,11 @@ default-resources:
 # A job that fails (also: interrupted at its time limit) is resubmitted up to 3 times.
 restart-times: 3
 rerun-incomplete: true
+# A finished step is redone only when an input is newer than its output, not when the
+# workflow's code changes (Snakemake 7's default, which would retrain every finished run after
+# an upgrade of this repository). A run's identity is its resolved config, which
+# workflow/scripts/sweep.py checks before Snakemake starts.
+rerun-triggers: mtime
 # Shared file systems show a job's outputs to the submit host with a delay.
 latency-wait: 60
 # At most this many jobs queued or running at once, and a gentle pace on slurmctld.

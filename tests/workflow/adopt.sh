@@ -2,7 +2,8 @@
 # CTest workflow_adopt: run directories trained outside the workflow are adopted into a sweep's
 # OUT only when their resolved config and seed match a run and their training finished; the
 # workflow then trains only the rest, and the adopted run's evaluation equals one of a run the
-# workflow trained itself. Usage: adopt.sh WORKDIR
+# workflow trained itself. A later change of the workflow's code redoes nothing.
+# Usage: adopt.sh WORKDIR
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 W=$(realpath -m "${1:?usage: adopt.sh WORKDIR}")
@@ -69,6 +70,22 @@ a, b = digest(sys.argv[1]), digest(sys.argv[2])
 assert a == b and len(a) > 3, sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
 PYEOF
 grep -q '^train,ddpg-episodes=6_s1,table2/quick/ddpg_env1.yaml,train.episodes=6,1,train/ddpg-episodes=6_s1,' "$W/out/manifest.csv" || { cat "$W/out/manifest.csv"; fail "manifest"; }
+
+# A finished sweep after an upgrade of the workflow's code (a rule's shell command changed, as when
+# --threads was added): nothing is redone. Snakemake 7 records each job's code in its metadata and,
+# by default, reruns a job whose code changed; the profiles ask for mtime only.
+$PY - "$W/out/.snakemake/metadata" <<'PYEOF'
+import json, os, sys
+n = 0
+for f in os.listdir(sys.argv[1]):
+    p = os.path.join(sys.argv[1], f)
+    d = json.load(open(p))
+    d["code"], d["shellcmd"] = "older-workflow-code", "older shell command"
+    json.dump(d, open(p, "w")); n += 1
+assert n >= 3, n
+PYEOF
+"$REPO/scripts/workflow.sh" "$W/sweep.yaml" "$W/out" -- -n > "$W/upgrade.txt" 2>&1 || { tail -n 30 "$W/upgrade.txt"; fail "dry run after a code change failed"; }
+grep -q "^Nothing to be done" "$W/upgrade.txt" || { grep -B2 -A12 "^Reasons" "$W/upgrade.txt"; fail "a change of the workflow's code would redo finished steps"; }
 
 # The same through the spec's reuse: key (globs relative to the spec file).
 { cat "$W/sweep.yaml"; echo "reuse: [src/s*]"; } > "$W/reuse.yaml"
