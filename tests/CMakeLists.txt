@@ -95,6 +95,13 @@ add_test(NAME agent_maps_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/agent_maps_check.py ${CMAKE_BINARY_DIR}/agent_maps_check $<TARGET_FILE:huauv>)
 set_tests_properties(agent_maps_check PROPERTIES TIMEOUT 60)
 
+# scripts/mirror_augmented_table.py (results/mirror_augmented/) on hand-made per-seed CSVs: the two
+# sides pooled into one 200-trial evaluation (successes, and the times against numpy), the side
+# gap worked by hand, the rows in huauv report's table; a seed given twice or an unknown test exit 2.
+add_test(NAME mirror_augmented_check
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mirror_augmented_check.py ${CMAKE_BINARY_DIR}/mirror_augmented_check $<TARGET_FILE:huauv>)
+set_tests_properties(mirror_augmented_check PROPERTIES TIMEOUT 60)
+
 # scripts/table2_from_models.py on the shipped ddpg_env1_s2.policy (--no-lee): its eval files and
 # table2_seeds.csv rows equal its manifest rows, a rerun evaluates nothing, an unfinished file is
 # evaluated again, a manifest row it does not reproduce exits 1, bad input exits 2. About 7 s.
