@@ -19,7 +19,7 @@ side|, with the mean gap of each method.
 A seed given twice for one method, test and side is refused (exit 2, by huauv report).
 
 Usage: mirror_augmented_table.py OUT --augmented CSV... --plain CSV... --plain-mirror CSV...
-       [--bin build/apps/huauv]
+       [--causes CSV] [--bin build/apps/huauv]
 """
 import argparse
 import csv
@@ -69,6 +69,7 @@ def main():
     ap.add_argument("--augmented", nargs="+", default=[], help="report CSVs of the augmented runs")
     ap.add_argument("--plain", nargs="+", default=[], help="CSVs of unaugmented runs (side by test/file)")
     ap.add_argument("--plain-mirror", nargs="+", default=[], help="CSVs of unaugmented runs, all mirror side")
+    ap.add_argument("--causes", help="passed to huauv report: the measured cause of a row outside the paper's value")
     ap.add_argument("--bin", default=os.path.join(os.path.dirname(HERE), "build", "apps", "huauv"))
     a = ap.parse_args()
     if not a.augmented or not (a.plain or a.plain_mirror):
@@ -127,8 +128,8 @@ def main():
                 if g:
                     w.writerow({"method": method, "test": direction, "seed": f"mean of {len(g)}",
                                 "gap_pct": f"{sum(g) / len(g):.2f}"})
-    r = subprocess.run([a.bin, "report", "--seeds-csv", os.path.join(a.out, "seeds.csv"), "--out", a.out],
-                       stdout=subprocess.DEVNULL)
+    cmd = [a.bin, "report", "--seeds-csv", os.path.join(a.out, "seeds.csv"), "--out", a.out]
+    r = subprocess.run(cmd + (["--causes", a.causes] if a.causes else []), stdout=subprocess.DEVNULL)
     if r.returncode:
         sys.exit(r.returncode)
     print(f"wrote {a.out}/seeds.csv, {a.out}/side_gap.csv and huauv report's tables")
