@@ -4,8 +4,9 @@
 
 Inputs are per-seed CSVs in the format of `huauv report`'s table2_seeds.csv. Only env-2 SAC rows
 are read. A row's side is the Table II side, or the mirror image (y -> -y) when its test is
-`Air-Water-mirror`/`Water-Air-mirror` or its file name holds `_mirror_`, or when its CSV is given
-with --plain-mirror (results/mirror/: the mirror side with the test column naming the direction).
+`Air-Water-mirror` or `air_water_mirror` (the config's test name; likewise water -> air), when
+its file name holds `_mirror_`, or when its CSV is given with --plain-mirror (results/mirror/:
+the mirror side, with the test column naming the direction).
 
 Writes OUT/seeds.csv with four tests per seed:
   Air-Water, Water-Air                 the Table II sides
@@ -50,11 +51,13 @@ def read(path, method, mirror_csv):
     for no, l in enumerate(lines, start=2):
         if l.get("env") != "2" or l.get("method", "").split(" ")[0] != "SAC":
             continue
-        test = l["test"]
-        direction = test.replace("-mirror", "")
-        if direction not in ("Air-Water", "Water-Air"):
-            fail(f"{path}:{no}: test '{test}' is not Air-Water, Water-Air or their -mirror")
-        mirror = mirror_csv or test.endswith("-mirror") or "_mirror_" in l["file"]
+        # Table II's label (Air-Water) or the config's test name (air_water_mirror).
+        test = l["test"].lower().replace("-", "_")
+        base = test[:-len("_mirror")] if test.endswith("_mirror") else test
+        direction = {"air_water": "Air-Water", "water_air": "Water-Air"}.get(base)
+        if direction is None:
+            fail(f"{path}:{no}: test '{l['test']}' is not Air-Water, Water-Air or their mirror image")
+        mirror = mirror_csv or base != test or "_mirror_" in l["file"]
         m = re.search(r"_s(\d+)$", os.path.splitext(os.path.basename(l["file"]))[0])
         seed = l.get("seed") or (m.group(1) if m else "")
         if not seed:

@@ -50,9 +50,9 @@ plain = write("plain.csv", [line("Water-Air", "SAC", "env2_water_air_sac_s0.h5",
                             line("Water-Air", "DDPG", "env2_water_air_ddpg_s0.h5", 12)])
 plain_m = write("plain_m.csv", [line("Water-Air", "SAC", "env2_water_air_sac_s0.h5", 90),
                                 line("Water-Air", "SAC", "env2_water_air_sac_s1.h5", 50)])
-# Augmented (a workflow report's CSV): seed 0 on both sides, the mirror side by its test name.
+# Augmented (a workflow report's CSV): seed 0 on both sides, the mirror side by its config's test name.
 aug = write("aug.csv", [line("Water-Air", "SAC", "env2_water_air_sac_s0.h5", 60),
-                        line("Water-Air-mirror", "SAC", "env2_water_air_mirror_sac_s0.h5", 70)])
+                        line("water_air_mirror", "SAC", "env2_water_air_mirror_sac_s0.h5", 70)])
 out = os.path.join(W, "out")
 r = subprocess.run([SCRIPT, out, "--augmented", aug, "--plain", plain, "--plain-mirror", plain_m, "--bin", BIN],
                    capture_output=True, text=True)
@@ -86,5 +86,5 @@ assert r.returncode == 2 and "seed 0: given twice" in r.stderr and "dup.csv:2" i
 bad = write("bad.csv", [line("Air-Air", "SAC", "env2_air_air_sac_s0.h5", 1)])
 r = subprocess.run([SCRIPT, os.path.join(W, "o3"), "--augmented", bad, "--plain", plain, "--bin", BIN],
                    capture_output=True, text=True)
-assert r.returncode == 2 and "bad.csv:2: test 'Air-Air'" in r.stderr, (r.returncode, r.stderr)
+assert r.returncode == 2 and "bad.csv:2: test 'Air-Air' is not" in r.stderr, (r.returncode, r.stderr)
 print("mirror_augmented_check: PASS")
