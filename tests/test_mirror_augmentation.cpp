@@ -1,6 +1,7 @@
 // agent.mirror_augmentation through the training loop: every stored transition is stored again
 // reflected in y, and a briefly trained augmented agent's deterministic policy is closer to
-// the mirror symmetry pi(m(s)) = m(pi(s)) than the same agent trained without it.
+// the mirror symmetry pi(m(s)) = m(pi(s)) than the same agent trained without it; so are the
+// shipped env-2 SAC agents of results/mirror_augmented/ against the headline ones.
 //   HUAUV_MIRROR_SEEDS=5 build/tests/test_mirror_augmentation   prints the asymmetries per seed
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen AVX-512
 
@@ -10,14 +11,17 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/checkpoint.hpp"
+#include "experiment/policy_file.hpp"
 #include "experiment/train.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
@@ -105,6 +109,9 @@ double asymmetry(rl::Agent& agent, const std::vector<Observation>& states) {
 }
 
 constexpr int kEpisodes = 40;
+// The shipped agents' measured ratio of mean asymmetries, augmented / plain, is 0.67 (seeds 0-1
+// of results/mirror_augmented/ against the headline seeds 4-7; docs/mirror_augmentation.md).
+constexpr double kShippedMargin = 0.8;
 
 }  // namespace
 
@@ -148,3 +155,83 @@ TEST_P(MirrorSymmetry, AugmentedPolicyIsCloserToSymmetric) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, MirrorSymmetry, ::testing::Values("sac", "td3"),
                          [](const auto& info) { return info.param; });
+
+namespace {
+
+// Env-2 states near the Table II starts: from each test's start and its mirror image, random-action
+// flights toward the test's target (or its mirror image), each observation with its own mirror
+// image, so the set is symmetric.
+std::vector<Observation> env2_test_states(const ExperimentConfig& c) {
+  const YMirror m(c);
+  NavEnv env(c);
+  Rng rng(2025);
+  std::vector<Observation> states;
+  std::uint64_t seed = 0;
+  for (const ScenarioTest& t : c.scenario.tests)
+    for (const double side : {1.0, -1.0}) {
+      const Vector3 start(t.start[0], side * t.start[1], t.start[2]), target(t.target[0], side * t.target[1], t.target[2]);
+      for (int f = 0; f < 4; ++f) {
+        env.reset(start, side * c.scenario.start_yaw, target, ++seed);
+        for (int k = 0; k < 40; ++k) {
+          states.push_back(env.observation());
+          states.push_back(m.observation(env.observation()));
+          if (env.step(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))).done()) break;
+        }
+      }
+    }
+  return states;
+}
+
+double asymmetry(rl::DeterministicPolicy& pi, const YMirror& m, const std::vector<Observation>& states) {
+  double sum = 0;
+  for (const Observation& s : states) {
+    float a[kActDim], am[kActDim];
+    pi.act(s.data(), a);
+    pi.act(m.observation(s).data(), am);
+    const auto ma = m.action(a);
+    double d2 = 0;
+    for (int i = 0; i < kActDim; ++i) d2 += (am[i] - ma[i]) * double(am[i] - ma[i]);
+    sum += std::sqrt(d2);
+  }
+  return sum / static_cast<double>(states.size());
+}
+
+}  // namespace
+
+// The shipped env-2 SAC agents: the headline ones (models/sac_env2_s4..s7, no augmentation)
+// against the same training with agent.mirror_augmentation (every policy of
+// models/mirror_augmented/manifest.csv), over env-2 states near the Table II starts.
+TEST(MirrorSymmetry, ShippedEnv2SacAugmentedIsCloserToSymmetric) {
+  const std::string models = std::string(HUAUV_SOURCE_DIR) + "/models/";
+  std::vector<std::string> plain, augmented;
+  for (int s = 4; s <= 7; ++s) plain.push_back(models + "sac_env2_s" + std::to_string(s) + ".policy");
+  {  // every policy of models/mirror_augmented/manifest.csv (its first column), once
+    std::ifstream in(models + "mirror_augmented/manifest.csv");
+    ASSERT_TRUE(in) << models << "mirror_augmented/manifest.csv";
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const std::string f = std::string(HUAUV_SOURCE_DIR) + "/" + line.substr(0, line.find(','));
+      if (std::find(augmented.begin(), augmented.end(), f) == augmented.end()) augmented.push_back(f);
+    }
+  }
+  ASSERT_GE(augmented.size(), 2u);
+  const PolicyFile first = load_policy_file(plain.front());
+  const ExperimentConfig c = parse_config(first.config_yaml, plain.front());
+  const YMirror m(c);
+  const std::vector<Observation> states = env2_test_states(c);
+  ASSERT_GT(states.size(), 400u);
+  auto mean_asymmetry = [&](const std::vector<std::string>& files, const char* label) {
+    double sum = 0;
+    for (const auto& f : files) {
+      PolicyFile p = load_policy_file(f);
+      const double a = asymmetry(p.policy, m, states);
+      std::printf("%s %s: asymmetry %.4f\n", label, fs::path(f).filename().c_str(), a);
+      sum += a;
+    }
+    return sum / static_cast<double>(files.size());
+  };
+  const double a_plain = mean_asymmetry(plain, "plain"), a_aug = mean_asymmetry(augmented, "augmented");
+  std::printf("mean asymmetry: plain %.4f, augmented %.4f, ratio %.3f\n", a_plain, a_aug, a_aug / a_plain);
+  EXPECT_LT(a_aug, kShippedMargin * a_plain);
+}
