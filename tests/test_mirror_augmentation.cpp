@@ -109,8 +109,9 @@ double asymmetry(rl::Agent& agent, const std::vector<Observation>& states) {
 }
 
 constexpr int kEpisodes = 40;
-// The shipped agents' measured ratio of mean asymmetries, augmented / plain, is 0.67 (seeds 0-1
-// of results/mirror_augmented/ against the headline seeds 4-7; docs/mirror_augmentation.md).
+// The shipped agents' measured ratio of mean asymmetries, augmented / plain, is 0.60 (seeds 0-3
+// of results/mirror_augmented/ against the headline seeds 4-7, per seed 0.51-0.77 against
+// 0.85-1.18; docs/mirror_augmentation.md).
 constexpr double kShippedMargin = 0.8;
 
 }  // namespace
