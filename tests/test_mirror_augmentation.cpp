@@ -92,14 +92,15 @@ std::vector<Observation> fixed_states() {
   return states;
 }
 
-// mean over s of |pi(m(s)) - m(pi(s))| (Euclidean norm over the 3 action components).
-double asymmetry(rl::Agent& agent, const std::vector<Observation>& states) {
-  const YMirror m(config("sac", false));
+// mean over s of |pi(m(s)) - m(pi(s))| (Euclidean norm over the 3 action components);
+// act(obs, action) is the deterministic policy pi.
+template <class Act>
+double asymmetry(Act&& act, const YMirror& m, const std::vector<Observation>& states) {
   double sum = 0;
   for (const Observation& s : states) {
     float a[kActDim], am[kActDim];
-    agent.act(s.data(), a, false);
-    agent.act(m.observation(s).data(), am, false);
+    act(s.data(), a);
+    act(m.observation(s).data(), am);
     const auto ma = m.action(a);
     double d2 = 0;
     for (int i = 0; i < kActDim; ++i) d2 += (am[i] - ma[i]) * double(am[i] - ma[i]);
@@ -143,7 +144,9 @@ TEST_P(MirrorSymmetry, AugmentedPolicyIsCloserToSymmetric) {
   for (int seed = 1; seed <= seeds; ++seed) {
     TrainedRun off = train(method, false, seed, kEpisodes);
     TrainedRun on = train(method, true, seed, kEpisodes);
-    const double a_off = asymmetry(*off.agent, states), a_on = asymmetry(*on.agent, states);
+    const YMirror m(config("sac", false));
+    auto pi = [](rl::Agent& agent) { return [&agent](const float* o, float* a) { agent.act(o, a, false); }; };
+    const double a_off = asymmetry(pi(*off.agent), m, states), a_on = asymmetry(pi(*on.agent), m, states);
     sum_off += a_off;
     sum_on += a_on;
     if (std::getenv("HUAUV_MIRROR_SEEDS"))
@@ -183,20 +186,6 @@ std::vector<Observation> env2_test_states(const ExperimentConfig& c) {
   return states;
 }
 
-double asymmetry(rl::DeterministicPolicy& pi, const YMirror& m, const std::vector<Observation>& states) {
-  double sum = 0;
-  for (const Observation& s : states) {
-    float a[kActDim], am[kActDim];
-    pi.act(s.data(), a);
-    pi.act(m.observation(s).data(), am);
-    const auto ma = m.action(a);
-    double d2 = 0;
-    for (int i = 0; i < kActDim; ++i) d2 += (am[i] - ma[i]) * double(am[i] - ma[i]);
-    sum += std::sqrt(d2);
-  }
-  return sum / static_cast<double>(states.size());
-}
-
 }  // namespace
 
 // The shipped env-2 SAC agents: the headline ones (models/sac_env2_s4..s7, no augmentation)
@@ -226,7 +215,7 @@ TEST(MirrorSymmetry, ShippedEnv2SacAugmentedIsCloserToSymmetric) {
     double sum = 0;
     for (const auto& f : files) {
       PolicyFile p = load_policy_file(f);
-      const double a = asymmetry(p.policy, m, states);
+      const double a = asymmetry([&p](const float* o, float* act) { p.policy.act(o, act); }, m, states);
       std::printf("%s %s: asymmetry %.4f\n", label, fs::path(f).filename().c_str(), a);
       sum += a;
     }
