@@ -47,6 +47,9 @@ def read(path, method, mirror_csv):
             lines = list(csv.DictReader(f))
     except OSError as e:
         fail(f"{path}: {e.strerror}")
+    missing = [c for c in ("env", "test", "method", "file", "trials", "success_pct") if lines and c not in lines[0]]
+    if missing:
+        fail(f"{path}: no column {', '.join(missing)} (huauv report's table2_seeds.csv format)")
     out = []
     for no, l in enumerate(lines, start=2):
         if l.get("env") != "2" or l.get("method", "").split(" ")[0] != "SAC":
