@@ -42,6 +42,12 @@ add_test(NAME workflow_sweep_spec
 set_tests_properties(workflow_sweep_spec PROPERTIES TIMEOUT 120 LABELS workflow
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
+# The trainings start longest first, by the spec's cost (workflow/scripts/longest_first.py).
+add_test(NAME workflow_longest_first
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/order.sh ${CMAKE_BINARY_DIR}/workflow_longest_first)
+set_tests_properties(workflow_longest_first PROPERTIES TIMEOUT 120 LABELS workflow
+                     ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+
 # workflow/scripts/adopt_runs.py: finished run directories with the sweep's config and seed are
 # adopted (not retrained), others skipped, the sources left untouched; kept checkpoints evaluated.
 add_test(NAME workflow_adopt

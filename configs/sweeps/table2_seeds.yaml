@@ -11,11 +11,13 @@ keep_checkpoints_every: 100
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 figures: table2
+# cost: a training's expected minutes on one core (seed 5 of the results preset, docs/cluster.md):
+# the workflow starts the longest first.
 experiments:
-  - {name: ddpg_env1, experiment: table2/ddpg_env1.yaml, method: ddpg, env: 1, runtime: 240}
-  - {name: sac_env1, experiment: table2/sac_env1.yaml, method: sac, env: 1, runtime: 240}
-  - {name: ddpg_env2, experiment: table2/ddpg_env2.yaml, method: ddpg, env: 2, runtime: 480}
-  - {name: sac_env2, experiment: table2/sac_env2.yaml, method: sac, env: 2, runtime: 480}
+  - {name: ddpg_env1, experiment: table2/ddpg_env1.yaml, method: ddpg, env: 1, runtime: 240, cost: 17}
+  - {name: sac_env1, experiment: table2/sac_env1.yaml, method: sac, env: 1, runtime: 240, cost: 50}
+  - {name: ddpg_env2, experiment: table2/ddpg_env2.yaml, method: ddpg, env: 2, runtime: 480, cost: 24}
+  - {name: sac_env2, experiment: table2/sac_env2.yaml, method: sac, env: 2, runtime: 480, cost: 64}
 baselines:
   - {experiment: table2/lee_env1_air_water.yaml, eval_name: env1_air_water_lee}
   - {experiment: table2/lee_env1_water_air.yaml, eval_name: env1_water_air_lee}

@@ -4,6 +4,12 @@
 # time-limit signal (huauv checkpoints and exits 130), resumes from train/<run>/checkpoint.bin.
 # Each training's output goes to train/<run>/train.log, appended across resumes; Snakemake's
 # timing of the job to benchmarks/train/<run>.tsv.
+import longest_first  # noqa: E402  (workflow/scripts, on sys.path)
+
+# The longest trainings start first: each train job's priority is its run's cost.
+longest_first.install({run: r["cost"] for run, r in RUNS.items()})
+
+
 rule train:
     input: cfg=lambda w: config_file(RUNS[w.run]["config"])
     output: "train/{run}/done.json"

@@ -36,7 +36,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 EXPERIMENTS = os.path.join(ROOT, "configs", "experiments")
 SPEC_KEYS = {"seeds", "tests", "trials", "eval_seed", "run_name", "eval_name", "figures", "experiments",
              "baselines", "grid", "resources", "keep_checkpoints_every", "reuse"}
-EXP_KEYS = {"name", "experiment", "set", "runtime", "mem_mb", "threads"}  # plus free name fields (method, env)
+EXP_KEYS = {"name", "experiment", "set", "runtime", "mem_mb", "threads", "cost"}  # plus free name fields (method, env)
 BASELINE_KEYS = {"experiment", "eval_name", "set", "tests"}
 DEFAULT_RUNTIME_MIN = 60
 DEFAULT_MEM_MB = 1000
@@ -211,6 +211,10 @@ def expand(spec_path, bin_, seeds=None):
                 raise SpecError(f"{w}: {k} must be a positive integer, not {v!r}")
         if threads > MAX_THREADS:
             raise SpecError(f"{w}: threads must be in [1, {MAX_THREADS}] (huauv's compute.threads), not {threads}")
+        # Expected minutes of one training: the longest start first (longest_first.py).
+        cost = e.get("cost", runtime)
+        if isinstance(cost, bool) or not isinstance(cost, (int, float)) or not 0 < cost < float("inf"):
+            raise SpecError(f"{w}: cost must be a positive number of minutes, not {cost!r}")
         fields0 = {k: v for k, v in e.items() if k not in EXP_KEYS}
         for point in points:
             sets = list(extra.items()) + point
@@ -225,7 +229,8 @@ def expand(spec_path, bin_, seeds=None):
                     raise SpecError(f"{where}: run_name {run_tpl!r} gives {run!r} twice; add {{overrides}} or {{seed}}")
                 plan["runs"][run] = {"config": cid, "seed": seed, "experiment": e["experiment"],
                                      "overrides": ";".join(f"{k}={set_value(v)}" for k, v in sets),
-                                     "runtime": runtime, "mem_mb": mem, "threads": threads, "keep": keep, "evals": []}
+                                     "runtime": runtime, "mem_mb": mem, "threads": threads, "cost": cost, "keep": keep,
+                                     "evals": []}
                 for t in tests:
                     ev = fmt(eval_tpl, dict(fields, run=run, test=t), f"{where}: eval_name")
                     if ev in plan["evals"]:
