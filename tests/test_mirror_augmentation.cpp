@@ -73,8 +73,17 @@ TrainedRun train(const std::string& method, bool mirror, std::uint64_t seed, int
   return r;
 }
 
-// A fixed set of states: the observations of random-action training-protocol flights in env 1,
-// each with its mirror image (so the set is itself symmetric).
+// One random-action flight of up to 40 steps from env's current state: each observation and its
+// mirror image, so a set of such flights is itself symmetric.
+void add_random_flight(NavEnv& env, const YMirror& m, Rng& rng, std::vector<Observation>& states) {
+  for (int k = 0; k < 40; ++k) {
+    states.push_back(env.observation());
+    states.push_back(m.observation(env.observation()));
+    if (env.step(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))).done()) break;
+  }
+}
+
+// A fixed set of states: random-action flights of the training protocol in env 1.
 std::vector<Observation> fixed_states() {
   const ExperimentConfig c = config("sac", false);
   const YMirror m(c);
@@ -83,11 +92,7 @@ std::vector<Observation> fixed_states() {
   std::vector<Observation> states;
   for (int e = 0; e < 8; ++e) {
     env.reset_training(Rng::derive(99, e), e);
-    for (int k = 0; k < 40; ++k) {
-      states.push_back(env.observation());
-      states.push_back(m.observation(env.observation()));
-      if (env.step(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))).done()) break;
-    }
+    add_random_flight(env, m, rng, states);
   }
   return states;
 }
@@ -163,8 +168,7 @@ INSTANTIATE_TEST_SUITE_P(Methods, MirrorSymmetry, ::testing::Values("sac", "td3"
 namespace {
 
 // Env-2 states near the Table II starts: from each test's start and its mirror image, random-action
-// flights toward the test's target (or its mirror image), each observation with its own mirror
-// image, so the set is symmetric.
+// flights toward the test's target (or its mirror image).
 std::vector<Observation> env2_test_states(const ExperimentConfig& c) {
   const YMirror m(c);
   NavEnv env(c);
@@ -176,11 +180,7 @@ std::vector<Observation> env2_test_states(const ExperimentConfig& c) {
       const Vector3 start(t.start[0], side * t.start[1], t.start[2]), target(t.target[0], side * t.target[1], t.target[2]);
       for (int f = 0; f < 4; ++f) {
         env.reset(start, side * c.scenario.start_yaw, target, ++seed);
-        for (int k = 0; k < 40; ++k) {
-          states.push_back(env.observation());
-          states.push_back(m.observation(env.observation()));
-          if (env.step(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))).done()) break;
-        }
+        add_random_flight(env, m, rng, states);
       }
     }
   return states;
