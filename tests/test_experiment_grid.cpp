@@ -315,8 +315,10 @@ TEST(CliGrid, TableTwoPairsAreBitIdenticalToHuauvEval) {
 
 TEST(CliGrid, InterruptedGridIsMarkedIncomplete) {
   const auto out = tmp("interrupted.h5");
+  // 50 trials a pair, ten times the 5 that took 2.6 s in all on the AMD development machine, so
+  // the signal at 1.5 s comes well before the grid's end.
   EXPECT_EQ(huauv::test::run_huauv_and_signal({"eval", cfg("lee_env1_water_air.yaml"), "--out", out.string(), "--grid",
-                                         "{spacing: 0.5, trials: 5}"},
+                                         "{spacing: 0.5, trials: 50}"},
                                         SIGINT, 1500),
             130);
   ASSERT_TRUE(fs::exists(out));

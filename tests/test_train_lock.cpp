@@ -146,7 +146,9 @@ TEST(TrainLock, SecondTrainingIntoABusyRunIsRefusedAndWritesNothing) {
 // A holder killed with SIGKILL (no handler runs, the holder line stays) blocks nothing: the
 // retry with --resume acquires the lock, and the finished run equals an uninterrupted one.
 TEST(TrainLock, ResumeAfterSigkillOfTheHolderEqualsAStraightRun) {
-  const int episodes = 60;
+  // Long enough to be killed mid-run on a fast machine: 600 episodes took 0.94 s on the AMD
+  // development machine, where 60 ended before the kill.
+  const int episodes = 600;
   const fs::path straight = tmp("straight"), killed = tmp("killed");
   CmdResult r = run("train " + small_config().string() + " --episodes " + std::to_string(episodes) + " --out " +
                     straight.string());
@@ -154,7 +156,7 @@ TEST(TrainLock, ResumeAfterSigkillOfTheHolderEqualsAStraightRun) {
   const pid_t pid = start_train(small_config(), episodes, killed);
   ASSERT_GT(pid, 0);
   const bool started = wait_for([&] { return fs::exists(killed / "checkpoint.bin"); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // between checkpoints, likely mid-write
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // between checkpoints, likely mid-write
   kill(pid, SIGKILL);
   int st = 0;
   waitpid(pid, &st, 0);
