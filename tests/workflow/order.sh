@@ -19,7 +19,18 @@ experiments:
   - {name: sac_env1, experiment: table2/quick/sac_env1.yaml, cost: 40.5}
   - {name: sac_env2, experiment: table2/quick/sac_env2.yaml, runtime: 20}
 YAML
-declare -A COST=([ddpg_env1]=30 [ddpg_env2]=10 [sac_env1]=40.5 [sac_env2]=20)
+# Each experiment's cost as sweep.py expands the spec (sac_env2: its runtime, 20).
+declare -A COST
+while read -r e c; do COST[$e]=$c; done < <(/usr/bin/python3 - "$REPO/workflow/scripts" "$W/spec.yaml" "$BIN" <<'EOF'
+import sys
+sys.path.insert(0, sys.argv[1])
+import sweep
+for run, r in sweep.expand(sys.argv[2], sys.argv[3])["runs"].items():
+    if run.endswith("_s0"):
+        print(run[:-3], r["cost"])
+EOF
+)
+[ "${COST[sac_env1]}:${COST[sac_env2]}" = "40.5:20" ] || fail "costs as expanded: ${!COST[*]} = ${COST[*]}"
 targets=()
 for e in "${!COST[@]}"; do for s in 0 1; do targets+=("train/${e}_s$s/done.json"); done; done
 
