@@ -15,7 +15,7 @@ Writes OUT/seeds.csv with four tests per seed:
 and the methods `SAC` (unaugmented) and `SAC mirror_augmentation=true`. Then
 `huauv report --seeds-csv OUT/seeds.csv --out OUT` writes table2.md and its CSVs, and
 OUT/side_gap.csv gives per seed and test |success on the Table II side - success on the mirror
-side|, with the mean gap of each method.
+side|, and OUT/side_gap_mean.csv its mean per method and test.
 
 A seed given twice for one method, test and side is refused (exit 2, by huauv report).
 
@@ -33,6 +33,27 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 AUG = "SAC mirror_augmentation=true"
 COLS = ["env", "test", "method", "file", "trials", "t_air_mean", "t_air_std", "t_under_mean", "t_under_std",
         "success_pct", "policy", "seed"]
+
+
+GAP_COLS = ["method", "test", "seed", "table2_side_pct", "mirror_side_pct", "gap_pct"]
+
+
+def write_side_gap(out, gaps):
+    """OUT/side_gap.csv, one row per seed and test, and OUT/side_gap_mean.csv, the mean gap per
+    method and test: two files, so that every column keeps one type."""
+    with open(os.path.join(out, "side_gap.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=GAP_COLS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(gaps)
+    with open(os.path.join(out, "side_gap_mean.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["method", "test", "seeds", "mean_gap_pct"], lineterminator="\n")
+        w.writeheader()
+        for method in ("SAC", AUG):
+            for direction in ("Air-Water", "Water-Air"):
+                g = [float(x["gap_pct"]) for x in gaps if x["method"] == method and x["test"] == direction]
+                if g:
+                    w.writerow({"method": method, "test": direction, "seeds": len(g),
+                                "mean_gap_pct": f"{sum(g) / len(g):.2f}"})
 
 
 def fail(msg):
@@ -123,22 +144,12 @@ def main():
         w = csv.DictWriter(f, fieldnames=COLS, lineterminator="\n")
         w.writeheader()
         w.writerows(out_rows)
-    with open(os.path.join(a.out, "side_gap.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["method", "test", "seed", "table2_side_pct", "mirror_side_pct", "gap_pct"],
-                           lineterminator="\n")
-        w.writeheader()
-        w.writerows(gaps)
-        for method in ("SAC", AUG):
-            for direction in ("Air-Water", "Water-Air"):
-                g = [float(x["gap_pct"]) for x in gaps if x["method"] == method and x["test"] == direction]
-                if g:
-                    w.writerow({"method": method, "test": direction, "seed": f"mean of {len(g)}",
-                                "gap_pct": f"{sum(g) / len(g):.2f}"})
+    write_side_gap(a.out, gaps)
     cmd = [a.bin, "report", "--seeds-csv", os.path.join(a.out, "seeds.csv"), "--out", a.out]
     r = subprocess.run(cmd + (["--causes", a.causes] if a.causes else []), stdout=subprocess.DEVNULL)
     if r.returncode:
         sys.exit(r.returncode)
-    print(f"wrote {a.out}/seeds.csv, {a.out}/side_gap.csv and huauv report's tables")
+    print(f"wrote {a.out}/seeds.csv, {a.out}/side_gap.csv, {a.out}/side_gap_mean.csv and huauv report's tables")
 
 
 if __name__ == "__main__":

@@ -74,8 +74,9 @@ for i, col in enumerate(("t_air", "t_under")):
     assert abs(float(p[col + "_std"]) - both.std()) < 2e-4, (col, p[col + "_std"], both.std())
 # Side gaps: |0 - 90| and |30 - 50| (mean 55), |60 - 70|.
 gaps = {(x["method"], x["seed"]): x["gap_pct"] for x in csv.DictReader(open(os.path.join(out, "side_gap.csv")))}
-assert gaps[("SAC", "0")] == "90.00" and gaps[("SAC", "1")] == "20.00" and gaps[("SAC", "mean of 2")] == "55.00", gaps
-assert gaps[("SAC mirror_augmentation=true", "0")] == "10.00", gaps
+assert gaps == {("SAC", "0"): "90.00", ("SAC", "1"): "20.00", ("SAC mirror_augmentation=true", "0"): "10.00"}, gaps
+means = [(x["method"], x["test"], x["seeds"], x["mean_gap_pct"]) for x in csv.DictReader(open(os.path.join(out, "side_gap_mean.csv")))]
+assert means == [("SAC", "Water-Air", "2", "55.00"), ("SAC mirror_augmentation=true", "Water-Air", "1", "10.00")], means
 md = open(os.path.join(out, "table2.md")).read()
 assert "| 2 | Water-Air both sides | SAC | 2 | 0: 45, 1: 40 |" in md, md[:2000]
 # Refusals.
