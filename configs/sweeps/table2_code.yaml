@@ -9,11 +9,15 @@ eval_seed: 1000
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 figures: table2
+# cost: a training's expected minutes on one core, estimated, not measured: the results preset's
+# costs (table2.yaml) times the ratio of the update times `huauv bench` gives for the two configs'
+# networks (DDPG 2x512: 5.98 against 1.66 ms; the SAC's networks are the results preset's). The
+# workflow starts the longest first.
 experiments:
-  - {name: ddpg_env1, experiment: table2/code/ddpg_env1.yaml, method: ddpg, env: 1, runtime: 240}
-  - {name: sac_env1, experiment: table2/code/sac_env1.yaml, method: sac, env: 1, runtime: 240}
-  - {name: ddpg_env2, experiment: table2/code/ddpg_env2.yaml, method: ddpg, env: 2, runtime: 480}
-  - {name: sac_env2, experiment: table2/code/sac_env2.yaml, method: sac, env: 2, runtime: 480}
+  - {name: ddpg_env1, experiment: table2/code/ddpg_env1.yaml, method: ddpg, env: 1, runtime: 240, cost: 61}
+  - {name: sac_env1, experiment: table2/code/sac_env1.yaml, method: sac, env: 1, runtime: 240, cost: 50}
+  - {name: ddpg_env2, experiment: table2/code/ddpg_env2.yaml, method: ddpg, env: 2, runtime: 480, cost: 86}
+  - {name: sac_env2, experiment: table2/code/sac_env2.yaml, method: sac, env: 2, runtime: 480, cost: 64}
 # The LEE rows: evaluated only, with the full Table II configs (also in the quick variant).
 baselines:
   - {experiment: table2/lee_env1_air_water.yaml, eval_name: env1_air_water_lee}
