@@ -153,4 +153,17 @@ TEST(ReportSeeds, TrainingSeedFromTheCheckpointsRun) {
   fs::rename(d / "eval" / "ddpg.h5", d / "eval" / "ddpg_s2.h5");
   ASSERT_EQ(run_huauv("report " + d.string()).rc, 0);
   EXPECT_NE(slurp(d / "table2_per_seed.csv").find("env 1 Air-Water,DDPG,2,"), std::string::npos);
+  // Without train.h5 beside the checkpoint, the run directory's `_s<N>` is the last resort.
+  const fs::path d2 = run_dir("ckseed_dir"), run2 = d2 / "train" / "ddpg_env1_s7";
+  ASSERT_EQ(run_huauv("train quick --episodes 2 --seed 5 --out " + run2.string()).rc, 0);
+  ASSERT_EQ(run_huauv("eval quick --test air_water --no-trajectories --trials 1 --checkpoint " +
+                      (run2 / "checkpoint.bin").string() + " --out " + (d2 / "eval" / "ddpg.h5").string())
+                .rc,
+            0);
+  ASSERT_EQ(run_huauv("report " + d2.string()).rc, 0);
+  EXPECT_NE(slurp(d2 / "table2_per_seed.csv").find("env 1 Air-Water,DDPG,5,"), std::string::npos);
+  fs::remove(run2 / "train.h5");
+  ASSERT_EQ(run_huauv("report " + d2.string()).rc, 0);
+  EXPECT_NE(slurp(d2 / "table2_per_seed.csv").find("env 1 Air-Water,DDPG,7,"), std::string::npos)
+      << slurp(d2 / "table2_per_seed.csv");
 }

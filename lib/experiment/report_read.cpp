@@ -108,15 +108,19 @@ std::map<std::string, std::string> flat_config(const std::string& yaml) {
 
 // --- training seed --------------------------------------------------------------------------
 
+// The `_s<N>` suffix of a name (an eval file's stem, a run directory), else "".
+std::string name_seed(const std::string& name) {
+  static const std::regex suffix(R"(_s(\d+)$)");
+  std::smatch m;
+  return std::regex_search(name, m, suffix) ? m[1].str() : std::string();
+}
+
 // An eval file's config holds the evaluation seed only. The training seed is, in order: the
 // `_s<N>` suffix of the eval file name (the label scripts/reproduce_table2.sh and the workflow
 // give), the `seed` attribute of the training run's train.h5 beside the checkpoint the file
 // names, the `_s<N>` suffix of that run directory; else unknown.
 std::string training_seed(const fs::path& eval_file, const std::string& checkpoint, const fs::path& run_dir) {
-  static const std::regex file_seed(R"(_s(\d+)$)");
-  std::smatch m;
-  const std::string stem = eval_file.stem().string();
-  if (std::regex_search(stem, m, file_seed)) return m[1];
+  if (std::string s = name_seed(eval_file.stem().string()); !s.empty()) return s;
   if (checkpoint.empty()) return "";
   const fs::path ck(checkpoint);
   // The run directory: the checkpoint's folder, or its parent for a kept checkpoint.
@@ -131,10 +135,8 @@ std::string training_seed(const fs::path& eval_file, const std::string& checkpoi
     } catch (const std::exception&) {
     }
   }
-  for (const auto& d : dirs) {
-    const std::string name = d.filename().string();
-    if (std::regex_search(name, m, file_seed)) return m[1];
-  }
+  for (const auto& d : dirs)
+    if (std::string s = name_seed(d.filename().string()); !s.empty()) return s;
   return "";
 }
 
@@ -359,13 +361,7 @@ void read_seeds_csv(const fs::path& path, EvalFiles& e) {
     rep.policy = l.has("policy") ? l.get("policy") : "";
     if (!rep.policy.empty() && rep.policy != "deterministic" && rep.policy != "lee") e.non_spec.emplace_back(rep.file, rep.policy);
     // The training seed: a `seed` column if there is one, else the eval file name's `_s<N>`.
-    std::smatch m;
-    static const std::regex file_seed(R"(_s(\d+)$)");
-    const std::string stem = fs::path(rep.file).stem().string();
-    if (l.has("seed") && !l.get("seed").empty())
-      rep.seed = l.get("seed");
-    else if (std::regex_search(stem, m, file_seed))
-      rep.seed = m[1];
+    rep.seed = l.has("seed") && !l.get("seed").empty() ? l.get("seed") : name_seed(fs::path(rep.file).stem().string());
     e.rows[key].push_back(rep);
   }
 }
