@@ -30,6 +30,9 @@ done
   || { echo "manifest.csv"; cat "$OUT/manifest.csv"; exit 1; }
 for r in ddpg_env1 sac_env1 ddpg_env2 sac_env2; do
   [ -s "$OUT/train/${r}_s0/done.json" ] || { echo "no done marker for $r"; exit 1; }
+  # The spec's fill_cores (2) on this local run: the trainings share the 2 cores.
+  grep -q "^== .* start threads 1 --fill-cores 2$" "$OUT/train/${r}_s0/train.log" \
+    || { echo "train $r did not run with --fill-cores 2"; cat "$OUT/train/${r}_s0/train.log"; exit 1; }
 done
 # Snakemake's timing of every training and evaluation: one benchmark file a job (4 + 12), each a
 # header and one row whose wall seconds are positive.

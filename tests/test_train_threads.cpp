@@ -2,7 +2,12 @@
 // datasets and end with the same agent bytes; a run trained on 1 thread resumes on 2 into the
 // straight run; the thread count is no part of the stored config; an eval that updates
 // (eval.continue_training) is the same on 2 threads; bad values exit 2 naming the key or option.
+// compute.fill_cores / --fill-cores: a thread count that changes between episodes changes no
+// result, and other_trainings counts the live lock holders beside a run directory.
 #include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +15,7 @@
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
 #include "experiment/train.hpp"
+#include "experiment/train_run.hpp"
 #include "io/h5_output.hpp"
 #include "train_test_util.hpp"
 
@@ -104,7 +110,58 @@ TEST_P(Threads, OneThreadRunResumesOnTwoIntoTheStraightRun) {
   EXPECT_EQ(agent_bytes(c1, straight), agent_bytes(c1, split));
 }
 
+// What compute.fill_cores does mid-run: 3, 2, 1, 2, 3, ... threads, a new count every episode.
+TEST_P(Threads, ThreadCountChangedEveryEpisodeIsTheStraightOneThreadRun) {
+  const ExperimentConfig c1 = parse_config(yaml(GetParam(), 1), "t.yaml");
+  const fs::path straight = dir(GetParam() + "_fill_straight"), varied = dir(GetParam() + "_fill_varied");
+  std::atomic<bool> no_stop{false};
+  run_training(c1, train_opts(c1, straight, 8, false), no_stop);
+  TrainOptions o = train_opts(c1, varied, 8, false);
+  int calls = 0;
+  o.threads_now = [&] { return 1 + std::abs(calls++ % 4 - 2) % 3; };  // 3, 2, 1, 2, 3, ...
+  run_training(c1, o, no_stop);
+  EXPECT_EQ(calls, 8);
+  expect_same_episodes(straight, varied);
+  expect_same_h5(straight / "train.h5", varied / "train.h5");
+  EXPECT_EQ(agent_bytes(c1, straight), agent_bytes(c1, varied));
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, Threads, ::testing::Values("ddpg", "sac"));
+
+// Beside `self`: a live holder (this process), a killed one (a reaped child's PID), one on
+// another host, a finished run (empty line), a stray file and a garbled line. Only the live
+// holder and a RunLock this process takes count; `self`'s own lock does not.
+TEST(FillCores, OtherTrainingsCountsLiveHoldersOnThisHostOnly) {
+  const fs::path parent = dir("siblings"), self = parent / "self";
+  fs::create_directories(self);
+  char host[256] = {};
+  ASSERT_EQ(gethostname(host, sizeof host - 1), 0);
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);
+  auto holder = [&](const std::string& name, const std::string& line) {
+    fs::create_directories(parent / name);
+    std::ofstream(parent / name / ".lock") << line;
+  };
+  const std::string h(host);
+  holder("self", "host " + h + " pid " + std::to_string(getpid()) + " started 2026-12-24T00:00:00Z\n");
+  EXPECT_EQ(other_trainings(self), 0);
+  holder("live", "host " + h + " pid " + std::to_string(getpid()) + " started 2026-12-24T00:00:00Z\n");
+  holder("killed", "host " + h + " pid " + std::to_string(child) + " started 2026-12-24T00:00:00Z\n");
+  holder("elsewhere", "host not-" + h + " pid " + std::to_string(getpid()) + " started 2026-12-24T00:00:00Z\n");
+  holder("finished", "");
+  holder("garbled", "pid " + std::to_string(getpid()) + "\n");
+  std::ofstream(parent / "stray.txt") << "host " + h + " pid 1\n";
+  EXPECT_EQ(other_trainings(self), 1);
+  EXPECT_EQ(other_trainings(parent / "live"), 1) << "seen from the live one: self's line";
+  {
+    const RunLock lock(RunPaths((parent / "held").string()));
+    EXPECT_EQ(other_trainings(self), 2);
+  }
+  EXPECT_EQ(other_trainings(self), 1) << "a released lock empties its line";
+  EXPECT_EQ(other_trainings(dir("no_parent") / "x" / "y"), 0);
+}
 
 TEST(ThreadsCli, OptionAndKeyAreValidatedAndContinuedTrainingEvalMatches) {
   const fs::path cfg = dir("cli.yaml");
@@ -145,6 +202,45 @@ TEST(ThreadsCli, OptionAndKeyAreValidatedAndContinuedTrainingEvalMatches) {
     ASSERT_EQ(r.rc, 0) << r.out;
   }
   expect_same_h5(e1, e2);
+}
+
+// --fill-cores: checked like compute.fill_cores; alone in its parent directory a training takes
+// all N threads (its log says so), beside a live holder half of them, and writes what --threads 1
+// writes.
+TEST(FillCores, OptionIsValidatedAndAFilledRunIsTheOneThreadRun) {
+  const fs::path cfg = dir("fill.yaml");
+  fs::create_directories(cfg.parent_path());
+  std::ofstream(cfg) << yaml("sac", 1);
+  const std::string c = cfg.string();
+  for (const char* v : {"-1", "257", "1.5", "all"}) {
+    const auto r = run_huauv("train " + c + " --episodes 1 --out " + dir("fill_bad").string() + " --fill-cores " + v);
+    EXPECT_EQ(r.rc, 2) << v << ": " << r.out;
+    EXPECT_NE(r.out.find(std::string("--fill-cores ") + v + ": compute.fill_cores"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir("fill_bad")));
+  }
+  const fs::path runs = dir("fill_runs");
+  auto r = run_huauv("train " + c + " --episodes 6 --seed 3 --out " + (runs / "plain").string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  // "plain" is finished (empty holder line): nothing beside this run, so 3 threads.
+  r = run_huauv("train " + c + " --episodes 6 --seed 3 --fill-cores 3 --out " + (runs / "filled").string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("threads 1 -> 3: 0 other trainings beside this one, --fill-cores 3"), std::string::npos) << r.out;
+  expect_same_h5(runs / "plain" / "train.h5", runs / "filled" / "train.h5");
+  // Beside a live holder (this test process, whose child the CLI is): 5 cores shared by 2, 2 threads.
+  fs::create_directories(runs / "busy");
+  char host[256] = {};
+  ASSERT_EQ(gethostname(host, sizeof host - 1), 0);
+  std::ofstream(runs / "busy" / ".lock") << "host " << host << " pid " << getpid() << " started 2026-12-24T00:00:00Z\n";
+  r = run_huauv("train " + c + " --episodes 6 --seed 3 --set compute.fill_cores=5 --out " + (runs / "beside").string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("threads 1 -> 2: 1 other training beside this one, --fill-cores 5"), std::string::npos) << r.out;
+  // 3 cores shared by 2 give 1 thread each: no change, nothing logged.
+  r = run_huauv("train " + c + " --episodes 6 --seed 3 --fill-cores 3 --out " + (runs / "shared").string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(r.out.find("threads 1 ->"), std::string::npos) << r.out;
+  expect_same_h5(runs / "plain" / "train.h5", runs / "beside" / "train.h5");
+  EXPECT_EQ(run_huauv("config show " + c + " --set compute.fill_cores=2").out.find("fill_cores"), std::string::npos)
+      << "compute is no part of the resolved config";
 }
 
 }  // namespace

@@ -126,6 +126,11 @@ int main(int argc, char** argv) {
   train->add_option("--threads", train_threads,
                     "threads of the update arithmetic (compute.threads, default 1); results are "
                     "the same for every count, so a resume may change it");
+  std::optional<std::string> train_fill;
+  train->add_option("--fill-cores", train_fill,
+                    "share N cores evenly with the other trainings running beside this one in the "
+                    "parent directory of --out: N / (1 + others) threads, never fewer than --threads "
+                    "(compute.fill_cores, default 0: off); looked at every 5 s");
 
   // --- export-policy
   auto* export_policy =
@@ -224,6 +229,7 @@ int main(int argc, char** argv) {
       ov.option("--seed", train_seed, "seed");
       ov.option("--keep-checkpoints-every", train_keep_every, "train.keep_checkpoints_every");
       ov.option("--threads", train_threads, "compute.threads");
+      ov.option("--fill-cores", train_fill, "compute.fill_cores");
       const auto c = load(train_config, ov.list);
       huauv::TrainCommand cmd;
       cmd.episodes = c.cfg.train.episodes;

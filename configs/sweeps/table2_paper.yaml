@@ -9,6 +9,8 @@ eval_seed: 1000
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 figures: table2
+# On a local run the trainings share 2 cores (docs/cluster.md "Filling the free cores").
+resources: {fill_cores: 2}
 # cost: a training's expected minutes on one core, estimated, not measured: the results preset's
 # costs (table2.yaml) times the ratio of the update times `huauv bench` gives for the 3x512
 # networks (DDPG 12.0 against 1.66 ms, SAC 18.5 against 3.98 ms). The workflow starts the

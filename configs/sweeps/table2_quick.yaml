@@ -9,6 +9,8 @@ eval_seed: 1000
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 figures: table2
+# On a local run the trainings share 2 cores (docs/cluster.md "Filling the free cores").
+resources: {fill_cores: 2}
 experiments:
   - {name: ddpg_env1, experiment: table2/quick/ddpg_env1.yaml, method: ddpg, env: 1, runtime: 10}
   - {name: sac_env1, experiment: table2/quick/sac_env1.yaml, method: sac, env: 1, runtime: 10}

@@ -11,6 +11,8 @@ keep_checkpoints_every: 100
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 figures: table2
+# On a local run the trainings share 2 cores (docs/cluster.md "Filling the free cores").
+resources: {fill_cores: 2}
 # cost: a training's expected minutes on one core (seed 5 of the results preset, docs/cluster.md):
 # the workflow starts the longest first.
 experiments:

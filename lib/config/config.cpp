@@ -618,6 +618,7 @@ void fields(V& v, EvalParams& p) {
 template <class V>
 void fields(V& v, ComputeParams& p) {
   v("threads", p.threads, Range{1, 256});
+  v("fill_cores", p.fill_cores, Range{0, 256});
 }
 // Top level, except `scenario`, which is handled separately (name or mapping with overrides).
 template <class V>

@@ -283,6 +283,9 @@ struct EvalParams {
 // are bit-identical for every value (rl/gemm.hpp).
 struct ComputeParams {
   int threads = 1;  // threads of the update arithmetic (--threads)
+  // > 0 (--fill-cores N): a training shares N cores evenly with the other trainings running
+  // beside it in its parent directory, N / (1 + others) threads, and never fewer than `threads`.
+  int fill_cores = 0;
 };
 
 // Built-in scenarios (docs/model.md §1), parsed from the compiled-in configs/scenarios/env{1,2}.yaml.

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "experiment/continued_training.hpp"
 #include "experiment/policy_file.hpp"
 #include "experiment/train.hpp"
+#include "experiment/train_run.hpp"
 #include "experiment/version.hpp"
 #include "rl/agent.hpp"
 
@@ -138,6 +140,23 @@ int run_train_command(const LoadedConfig& c, const TrainCommand& cmd, const std:
       }
     }
   };
+  // compute.fill_cores: the cores the other trainings beside this one leave free, looked at every
+  // 5 s (at an episode's end).
+  const ComputeParams compute = c.cfg.compute;
+  auto last_look = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  int fill_threads = compute.threads;
+  if (compute.fill_cores > 0)
+    opt.threads_now = [&] {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_look < std::chrono::seconds(5)) return fill_threads;
+      last_look = now;
+      const int others = other_trainings(opt.out_dir);
+      const int n = std::max(compute.threads, compute.fill_cores / (1 + others));
+      if (n != fill_threads)
+        spdlog::info("threads {} -> {}: {} other training{} beside this one, --fill-cores {}", fill_threads, n, others,
+                     others == 1 ? "" : "s", compute.fill_cores);
+      return fill_threads = n;
+    };
   const TrainResult r = run_training(c.cfg, opt, stop, progress);
   if (tty) std::fprintf(stdout, "\n");
   out << (r.interrupted ? "interrupted" : "finished") << " at episode " << r.episodes_done << "/" << cmd.episodes

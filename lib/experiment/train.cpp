@@ -232,11 +232,14 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   NavEnv env(cfg);
   ProgressMeter meter(loop, opt.episodes);
   TrainResult result;
+  int threads = cfg.compute.threads;
   while (loop.episode < opt.episodes) {
     if (stop.load()) {
       result.interrupted = true;
       break;
     }
+    if (opt.threads_now)
+      if (const int n = opt.threads_now(); n >= 1 && n != threads) agent->set_threads(threads = n);
     EpisodeRecord rec = run_episode(cfg, opt.seed, env, *agent, mirror, loop, *log);
     const double elapsed = meter.elapsed();
     rec.wall_time = meter.wall_time(elapsed);

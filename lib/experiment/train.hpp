@@ -24,6 +24,9 @@ struct TrainOptions {
   std::string out_dir = "run";
   bool resume = false;
   std::string config_yaml;   // resolved config text, stored in outputs
+  // Polled before each episode: a count >= 1 sets the update threads from then on (results are
+  // the same for every count). Empty: compute.threads for the whole run.
+  std::function<int()> threads_now;
 };
 
 struct TrainProgress {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -86,6 +87,25 @@ RunLock::~RunLock() {
   // Empty while idle, so a finished run's files read the same after a no-op --resume.
   [[maybe_unused]] const int rc = ::ftruncate(fd_, 0);
   ::close(fd_);
+}
+
+int other_trainings(const fs::path& dir) {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) return 0;
+  const fs::path self = fs::weakly_canonical(fs::absolute(dir));
+  std::error_code ec;
+  int n = 0;
+  for (fs::directory_iterator it(self.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code ec2;
+    if (!it->is_directory(ec2) || fs::weakly_canonical(it->path(), ec2) == self) continue;
+    std::ifstream f(it->path() / ".lock");
+    std::string word, h, pid_word;
+    long long pid = 0;
+    // "host H pid P started T" (holder_line)
+    if (!(f >> word >> h >> pid_word >> pid) || word != "host" || h != host || pid_word != "pid" || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM) ++n;
+  }
+  return n;
 }
 
 TrainLog::TrainLog(const RunPaths& p, const ExperimentConfig& cfg) {

@@ -38,6 +38,12 @@ class RunLock {
   int fd_ = -1;
 };
 
+// The trainings running now beside the run directory `dir`: the other directories in its parent
+// whose lock holder line names this host and a live process (a killed holder's line names a dead
+// one; a finished holder empties it). It only reads, taking no lock, so that a sibling starting
+// at the same moment is never refused. For compute.fill_cores.
+int other_trainings(const std::filesystem::path& dir);
+
 // Another process holds the run directory (exit 1 in the CLI: a runtime condition, not bad input).
 struct RunBusyError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -127,6 +127,12 @@ for log in "$Q"/logs/slurm/train/*.log; do
     grep -q "$kv" <<<"$info" || fail "training job $j lacks $kv: $info"
   done
 done
+# The spec's fill_cores reaches the local trainings only: a SLURM job has just its own CPUs. The
+# equal reports below are then also a run with --fill-cores against one without.
+for r in "$Q"/train/*/; do
+  grep -q "^== .* threads 1$" "$r/train.log" || fail "SLURM training $r: $(grep '^==' "$r/train.log")"
+  grep -q "^== .* threads 1 --fill-cores 2$" "$W/quick_local/train/$(basename "$r")/train.log" || fail "local training $(basename "$r") without --fill-cores 2"
+done
 for f in table2.csv table2_seeds.csv; do
   cmp -s "$W/quick_local/$f" "$Q/$f" || { diff "$W/quick_local/$f" "$Q/$f" | head; fail "$f through SLURM differs from the local run's"; }
 done

@@ -4,7 +4,7 @@
 # each with its two evals, resolved with --set (agent.critic_loss in the written config); the
 # Table II specs keep the names the report and figures read (table2_seeds: 32 runs); the mirror
 # sweep flies four tests and trains table2/sac_env2.yaml plus the augmentation only; the
-# trainings' threads come from resources.threads or the experiment's threads (default 1); bad
+# trainings' threads and fill_cores come from resources or the experiment (default 1, 0); bad
 # specs exit 2 naming file and key.
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
@@ -60,10 +60,10 @@ EOF
 
 # Threads of the trainings: resources.threads for all, an experiment's threads: for its own, else 1.
 cat > "$W/threads.yaml" <<'YAML'
-resources: {threads: 2}
+resources: {threads: 2, fill_cores: 4}
 experiments:
   - {name: a, experiment: table2/quick/ddpg_env1.yaml}
-  - {name: b, experiment: table2/quick/sac_env1.yaml, threads: 3}
+  - {name: b, experiment: table2/quick/sac_env1.yaml, threads: 3, fill_cores: 0}
 YAML
 printf 'experiments: [{experiment: table2/quick/ddpg_env1.yaml}]\n' > "$W/threads1.yaml"
 "$PY" - "$REPO/workflow/scripts" "$W" "$BIN" <<'EOF' || fail "threads of the trainings"
@@ -71,9 +71,9 @@ import sys
 sys.path.insert(0, sys.argv[1])
 import sweep
 runs = sweep.expand(f"{sys.argv[2]}/threads.yaml", sys.argv[3])["runs"]
-assert {r: v["threads"] for r, v in runs.items()} == {"a_s0": 2, "b_s0": 3}, runs
+assert {r: (v["threads"], v["fill_cores"]) for r, v in runs.items()} == {"a_s0": (2, 4), "b_s0": (3, 0)}, runs
 runs = sweep.expand(f"{sys.argv[2]}/threads1.yaml", sys.argv[3])["runs"]
-assert [v["threads"] for v in runs.values()] == [1], runs
+assert [(v["threads"], v["fill_cores"]) for v in runs.values()] == [(1, 0)], runs
 EOF
 
 # Errors: exit 2, naming the file and the key.
@@ -105,4 +105,9 @@ trials: 0" "trials must be a positive integer"
 bad 'experiments: [{experiment: table2/quick/ddpg_env1.yaml, threads: 0}]' "experiments[0]: threads must be a positive integer, not 0"
 bad "$E
 resources: {threads: 257}" "threads must be in [1, 256]"
+for v in -1 257 1.5 true '"all"'; do
+  bad "experiments: [{experiment: table2/quick/ddpg_env1.yaml, fill_cores: $v}]" "experiments[0]: fill_cores must be an integer in [0, 256]"
+done
+bad "$E
+resources: {fill_cores: 300}" "experiments[0]: fill_cores must be an integer in [0, 256]"
 echo "sweep_spec: PASS"

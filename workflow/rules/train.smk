@@ -10,6 +10,14 @@ import longest_first  # noqa: E402  (workflow/scripts, on sys.path)
 longest_first.install({run: r["cost"] for run, r in RUNS.items()})
 
 
+def fill_option(w, threads):
+    """--fill-cores N on a local run whose spec gives fill_cores (capped at --cores): the trainings
+    running side by side share N cores evenly, so that the last one takes the cores the others
+    leave free. Never under SLURM, where a job has only the CPUs it asked for."""
+    n = min(RUNS[w.run]["fill_cores"], workflow._cores or 1) if workflow.run_local else 0
+    return f" --fill-cores {n}" if n > threads else ""
+
+
 rule train:
     input: cfg=lambda w: config_file(RUNS[w.run]["config"])
     output: "train/{run}/done.json"
@@ -19,6 +27,7 @@ rule train:
     params:
         seed=lambda w: RUNS[w.run]["seed"],
         keep=lambda w: f"--keep-checkpoints-every {RUNS[w.run]['keep']}" if RUNS[w.run]["keep"] else "",
+        fill=fill_option,
     # The spec's threads (default 1), or --set-threads train=N; Snakemake caps it at --cores, and
     # SLURM's --cpus-per-task follows it. It wins over the config's compute.threads. No part of a
     # run's identity: results are the same for every thread count.
@@ -28,7 +37,7 @@ rule train:
         runtime=lambda w: RUNS[w.run]["runtime"],
     shell:
         "d=train/{wildcards.run}; resume=; if [ -e $d/checkpoint.bin ]; then resume=--resume; fi; "
-        "echo \"== $(date -u +%FT%TZ) $(hostname -s) pid $$ ${{resume:-start}} threads {threads}\" >> $d/train.log; "
-        "{BIN:q} train {input.cfg:q} --out $d --seed {params.seed} --threads {threads} $resume {params.keep} >> $d/train.log 2>&1 "
+        "echo \"== $(date -u +%FT%TZ) $(hostname -s) pid $$ ${{resume:-start}} threads {threads}{params.fill}\" >> $d/train.log; "
+        "{BIN:q} train {input.cfg:q} --out $d --seed {params.seed} --threads {threads}{params.fill} $resume {params.keep} >> $d/train.log 2>&1 "
         "|| {{ rc=$?; echo \"train {wildcards.run}: huauv exited $rc; log $d/train.log:\" >&2; tail -n 5 $d/train.log >&2; exit $rc; }}; "
         "{PY} {SWEEP_PY:q} done $d"

@@ -36,7 +36,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 EXPERIMENTS = os.path.join(ROOT, "configs", "experiments")
 SPEC_KEYS = {"seeds", "tests", "trials", "eval_seed", "run_name", "eval_name", "figures", "experiments",
              "baselines", "grid", "resources", "keep_checkpoints_every", "reuse"}
-EXP_KEYS = {"name", "experiment", "set", "runtime", "mem_mb", "threads", "cost"}  # plus free name fields (method, env)
+EXP_KEYS = {"name", "experiment", "set", "runtime", "mem_mb", "threads", "fill_cores", "cost"}  # plus free name fields (method, env)
 BASELINE_KEYS = {"experiment", "eval_name", "set", "tests"}
 DEFAULT_RUNTIME_MIN = 60
 DEFAULT_MEM_MB = 1000
@@ -172,8 +172,8 @@ def expand(spec_path, bin_, seeds=None):
     eval_seed = positive_int(spec, "eval_seed", 1000, where)
     keep = positive_int(spec, "keep_checkpoints_every", 0, where)
     res = spec.get("resources") or {}
-    if not isinstance(res, dict) or set(res) - {"runtime", "mem_mb", "threads"}:
-        raise SpecError(f"{where}: resources takes runtime (minutes), mem_mb and threads")
+    if not isinstance(res, dict) or set(res) - {"runtime", "mem_mb", "threads", "fill_cores"}:
+        raise SpecError(f"{where}: resources takes runtime (minutes), mem_mb, threads and fill_cores")
     run_tpl = spec.get("run_name", "{name}{overrides}_s{seed}")
     eval_tpl = spec.get("eval_name", "{run}_{test}")
     points = grid_points(spec.get("grid"), where)
@@ -211,6 +211,11 @@ def expand(spec_path, bin_, seeds=None):
                 raise SpecError(f"{w}: {k} must be a positive integer, not {v!r}")
         if threads > MAX_THREADS:
             raise SpecError(f"{w}: threads must be in [1, {MAX_THREADS}] (huauv's compute.threads), not {threads}")
+        # Local runs only: up to this many threads while the other trainings leave cores free.
+        fill = e.get("fill_cores", res.get("fill_cores", 0))
+        if isinstance(fill, bool) or not isinstance(fill, int) or not 0 <= fill <= MAX_THREADS:
+            raise SpecError(f"{w}: fill_cores must be an integer in [0, {MAX_THREADS}] (huauv's compute.fill_cores), "
+                            f"not {fill!r}")
         # Expected minutes of one training: the longest start first (longest_first.py).
         cost = e.get("cost", runtime)
         if isinstance(cost, bool) or not isinstance(cost, (int, float)) or not 0 < cost < float("inf"):
@@ -229,7 +234,8 @@ def expand(spec_path, bin_, seeds=None):
                     raise SpecError(f"{where}: run_name {run_tpl!r} gives {run!r} twice; add {{overrides}} or {{seed}}")
                 plan["runs"][run] = {"config": cid, "seed": seed, "experiment": e["experiment"],
                                      "overrides": ";".join(f"{k}={set_value(v)}" for k, v in sets),
-                                     "runtime": runtime, "mem_mb": mem, "threads": threads, "cost": cost, "keep": keep,
+                                     "runtime": runtime, "mem_mb": mem, "threads": threads, "fill_cores": fill, "cost": cost,
+                                     "keep": keep,
                                      "evals": []}
                 for t in tests:
                     ev = fmt(eval_tpl, dict(fields, run=run, test=t), f"{where}: eval_name")
