@@ -5,6 +5,7 @@
 # Each training's output goes to train/<run>/train.log, appended across resumes; Snakemake's
 # timing of the job to benchmarks/train/<run>.tsv.
 import longest_first  # noqa: E402  (workflow/scripts, on sys.path)
+from snakemake.common import Mode  # noqa: E402
 
 # The longest trainings start first: each train job's priority is its run's cost.
 longest_first.install({run: r["cost"] for run, r in RUNS.items()})
@@ -13,8 +14,10 @@ longest_first.install({run: r["cost"] for run, r in RUNS.items()})
 def fill_option(w, threads):
     """--fill-cores N on a local run whose spec gives fill_cores (capped at --cores): the trainings
     running side by side share N cores evenly, so that the last one takes the cores the others
-    leave free. Never under SLURM, where a job has only the CPUs it asked for."""
-    n = min(RUNS[w.run]["fill_cores"], workflow._cores or 1) if workflow.run_local else 0
+    leave free. Never under SLURM, where a job has only the CPUs it asked for: there the job's own
+    Snakemake runs the rule locally, but in Mode.cluster."""
+    local = workflow.run_local and workflow.mode != Mode.cluster
+    n = min(RUNS[w.run]["fill_cores"], workflow._cores or 1) if local else 0
     return f" --fill-cores {n}" if n > threads else ""
 
 
