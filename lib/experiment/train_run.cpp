@@ -30,16 +30,20 @@ RunPaths::RunPaths(const std::string& out)
 
 namespace {
 
+// This machine's name, "?" when it has none.
+std::string this_host() {
+  char host[256] = {};
+  return ::gethostname(host, sizeof host - 1) == 0 ? std::string(host) : std::string("?");
+}
+
 // "host H pid P started YYYY-MM-DDTHH:MM:SSZ": what a refused second process reports.
 std::string holder_line() {
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "?");
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
   ::gmtime_r(&now, &utc);
   char when[32];
   std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return std::string("host ") + host + " pid " + std::to_string(::getpid()) + " started " + when + "\n";
+  return "host " + this_host() + " pid " + std::to_string(::getpid()) + " started " + when + "\n";
 }
 
 std::string read_all(int fd) {
@@ -90,8 +94,8 @@ RunLock::~RunLock() {
 }
 
 int other_trainings(const fs::path& dir) {
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0) return 0;
+  const std::string host = this_host();
+  if (host == "?") return 0;
   const fs::path self = fs::weakly_canonical(fs::absolute(dir));
   std::error_code ec;
   int n = 0;
