@@ -1,0 +1,704 @@
+// The page of `huauv view` (docs/viewer.md): a 3-D replay of eval files, the success map of
+// grid files and the curves of training logs. State for tests: window.huauvView.
+import * as THREE from "three";
+import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
+import { decodeData, row } from "./decode.js";
+import * as G from "./geometry.js";
+import { drawCurves } from "./curves.js";
+import { CSS } from "./style.js";
+
+const t0 = performance.now();
+const $ = (id) => document.getElementById(id);
+const el = (tag, attrs = {}, text = "") => {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text) e.textContent = text;
+  return e;
+};
+const fmt = (x, d = 1) => (x === null || x === undefined || Number.isNaN(x) ? "-" : Number(x).toFixed(d));
+const BG = 0x10141c;
+
+const api = { ready: false, error: null };
+window.huauvView = api;
+
+function layout() {
+  const style = el("style");
+  style.textContent = CSS;
+  document.head.appendChild(style);
+  document.body.innerHTML = `
+<div id="app">
+  <div id="side">
+    <header><h1>huauv view</h1><select id="file"></select></header>
+    <div id="info"></div>
+    <div id="filters"></div>
+    <div id="toggles">
+      <label><input type="checkbox" id="overlay" checked> all trials</label>
+      <label><input type="checkbox" id="follow"> follow</label>
+      <label><input type="checkbox" id="beams" checked> beams</label>
+      <select id="direction" style="display:none"></select>
+    </div>
+    <div id="list"></div>
+  </div>
+  <div id="view"><div id="hud"></div><div id="legend"></div><canvas id="curves"></canvas></div>
+  <div id="bar">
+    <button id="back" title="step back (,)">&#9664;&#9646;</button>
+    <button id="play" title="play / pause (space)">&#9654;</button>
+    <button id="fwd" title="step forward (.)">&#9646;&#9654;</button>
+    <select id="speed" title="speed">${[0.25, 0.5, 1, 2, 4, 8, 16].map((s) => `<option value="${s}"${s === 4 ? " selected" : ""}>${s}x</option>`).join("")}</select>
+    <input type="range" id="slider" min="0" max="0" value="0" step="1">
+    <span id="steplabel"></span>
+  </div>
+</div>`;
+}
+
+// ---------------------------------------------------------------- scene
+let renderer, scene, camera, controls;
+const layers = {}; // name -> THREE.Group
+function layer(name) {
+  if (!layers[name]) { layers[name] = new THREE.Group(); layers[name].name = name; scene.add(layers[name]); }
+  return layers[name];
+}
+function clearLayer(name) {
+  const g = layer(name);
+  for (const c of [...g.children]) {
+    g.remove(c);
+    c.traverse((o) => { o.geometry?.dispose(); o.material?.dispose?.(); });
+  }
+  return g;
+}
+
+function initThree() {
+  const view = $("view");
+  renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  renderer.setClearColor(BG);
+  view.prepend(renderer.domElement);
+  scene = new THREE.Scene();
+  camera = new THREE.PerspectiveCamera(50, 1, 0.05, 200);
+  camera.up.set(0, 0, 1); // ENU: z up, as the files
+  controls = new OrbitControls(camera, renderer.domElement);
+  controls.enableDamping = false;
+  scene.add(new THREE.AmbientLight(0xffffff, 0.9));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+  sun.position.set(4, -6, 10);
+  scene.add(sun);
+  resize();
+  window.addEventListener("resize", resize);
+}
+
+function resize() {
+  const v = $("view");
+  const w = v.clientWidth, h = v.clientHeight;
+  renderer.setSize(w, h);
+  camera.aspect = w / Math.max(1, h);
+  camera.updateProjectionMatrix();
+  if (S.file?.kind === "train") showCurves();
+}
+
+let water = null; // the surface mesh, its rest positions, the waves
+function buildTank(sc) {
+  const g = clearLayer("tank");
+  const hw = sc.tank_half_width, th = sc.wall_thickness;
+  const floorMat = new THREE.MeshStandardMaterial({ color: 0x4c566a, roughness: 0.9 });
+  const floor = new THREE.Mesh(new THREE.BoxGeometry(2 * (hw + th), 2 * (hw + th), 0.1), floorMat);
+  floor.position.set(0, 0, sc.floor_z - 0.05);
+  g.add(floor);
+  const grid = new THREE.GridHelper(2 * hw, Math.round(2 * hw), 0x6b778c, 0x56627a);
+  grid.rotation.x = Math.PI / 2;
+  grid.position.z = sc.floor_z + 0.005;
+  g.add(grid);
+  // Walls: faint faces and their edges, so that the flights inside stay visible.
+  const zlo = sc.floor_z, zhi = sc.wall_z_max, hz = zhi - zlo;
+  const wallMat = new THREE.MeshStandardMaterial({ color: 0x8fa1b3, transparent: true, opacity: 0.07, depthWrite: false, side: THREE.DoubleSide });
+  const edgeMat = new THREE.LineBasicMaterial({ color: 0x6b778c });
+  for (const [x, y, sx, sy] of [[hw + th / 2, 0, th, 2 * hw + 2 * th], [-hw - th / 2, 0, th, 2 * hw + 2 * th],
+                                [0, hw + th / 2, 2 * hw, th], [0, -hw - th / 2, 2 * hw, th]]) {
+    const geo = new THREE.BoxGeometry(sx, sy, hz);
+    const m = new THREE.Mesh(geo, wallMat);
+    m.position.set(x, y, zlo + hz / 2);
+    g.add(m);
+    const e = new THREE.LineSegments(new THREE.EdgesGeometry(geo), edgeMat);
+    e.position.copy(m.position);
+    g.add(e);
+  }
+  // The ceiling: no geometry in the simulator, an episode ends above it: a dashed outline.
+  const c = sc.ceiling_z;
+  const ceil = new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(
+    [[-hw, -hw], [hw, -hw], [hw, hw], [-hw, hw]].map(([x, y]) => new THREE.Vector3(x, y, c))),
+    new THREE.LineDashedMaterial({ color: 0x5e81ac, dashSize: 0.3, gapSize: 0.2 }));
+  ceil.computeLineDistances();
+  g.add(ceil);
+  const riserMat = new THREE.MeshStandardMaterial({ color: 0xb48ead, roughness: 0.6 });
+  for (const [x, y, r, z0, z1] of sc.risers) {
+    const m = new THREE.Mesh(new THREE.CylinderGeometry(r, r, z1 - z0, 32), riserMat);
+    m.rotation.x = Math.PI / 2; // three's cylinders run along y
+    m.position.set(x, y, (z0 + z1) / 2);
+    g.add(m);
+  }
+  const wgeo = new THREE.PlaneGeometry(2 * hw, 2 * hw, 48, 48);
+  const wmat = new THREE.MeshStandardMaterial({ color: 0x2e6fd8, transparent: true, opacity: 0.22, depthWrite: false, side: THREE.DoubleSide, roughness: 0.3 });
+  const wm = new THREE.Mesh(wgeo, wmat);
+  g.add(wm);
+  water = { mesh: wm, rest: Float32Array.from(wgeo.attributes.position.array), waves: sc.waves, t: null };
+  setWaterTime(0);
+}
+
+function setWaterTime(t) {
+  if (!water || !(water.waves?.amplitude > 0) || water.t === t) return;
+  water.t = t;
+  const p = water.mesh.geometry.attributes.position;
+  for (let i = 0; i < p.count; i++) p.array[3 * i + 2] = G.waveHeight(water.waves, water.rest[3 * i], water.rest[3 * i + 1], t);
+  p.needsUpdate = true;
+  water.mesh.geometry.computeVertexNormals();
+}
+
+function marker(pos, color, radius) {
+  const m = new THREE.Mesh(new THREE.SphereGeometry(radius, 24, 16), new THREE.MeshStandardMaterial({ color, emissive: color, emissiveIntensity: 0.5 }));
+  m.position.set(pos[0], pos[1], pos[2]);
+  return m;
+}
+
+function buildMarkers(start, target, sc) {
+  const g = clearLayer("markers");
+  g.add(marker(start, 0x3fbf6f, 0.12));
+  const t = marker(target, 0xff3b3b, Math.max(0.15, sc.arrival_radius));
+  t.name = "target";
+  g.add(t);
+}
+
+let vehicle = null;
+function buildVehicle(sc) {
+  const g = clearLayer("vehicle");
+  const v = new THREE.Group();
+  const [bx, by, bz] = sc.collision_box;
+  const dark = new THREE.MeshStandardMaterial({ color: 0xe5e9f0, roughness: 0.5 });
+  v.add(new THREE.Mesh(new THREE.BoxGeometry(bx * 0.35, by * 0.35, bz), dark));
+  for (const [x, y, z, dir] of sc.rotors) {
+    // an arm from the centre to the rotor, the rotor as a disc coloured by its spin
+    const len = Math.hypot(x, y);
+    const arm = new THREE.Mesh(new THREE.BoxGeometry(len, 0.03, 0.02), dark);
+    arm.position.set(x / 2, y / 2, z / 2);
+    arm.rotation.z = Math.atan2(y, x);
+    v.add(arm);
+    const disc = new THREE.Mesh(new THREE.CylinderGeometry(0.1, 0.1, 0.01, 24),
+      new THREE.MeshStandardMaterial({ color: dir > 0 ? 0x88c0d0 : 0xd08770, transparent: true, opacity: 0.8 }));
+    disc.rotation.x = Math.PI / 2;
+    disc.position.set(x, y, z);
+    v.add(disc);
+  }
+  // the nose (body +x, forward)
+  const nose = new THREE.Mesh(new THREE.ConeGeometry(0.05, 0.18, 12), new THREE.MeshStandardMaterial({ color: 0xff5050 }));
+  nose.rotation.z = -Math.PI / 2;
+  nose.position.set(0.17, 0, 0);
+  v.add(nose);
+  g.add(v);
+  vehicle = v;
+  const beams = clearLayer("beams");
+  const n = sc.sensor.beams;
+  const lg = new THREE.BufferGeometry();
+  lg.setAttribute("position", new THREE.BufferAttribute(new Float32Array(n * 6), 3));
+  lg.setAttribute("color", new THREE.BufferAttribute(new Float32Array(n * 6), 3));
+  const lines = new THREE.LineSegments(lg, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.85 }));
+  lines.frustumCulled = false;
+  const pg = new THREE.BufferGeometry();
+  pg.setAttribute("position", new THREE.BufferAttribute(new Float32Array(n * 3), 3));
+  const pts = new THREE.Points(pg, new THREE.PointsMaterial({ color: 0xffe066, size: 6, sizeAttenuation: false }));
+  pts.frustumCulled = false;
+  beams.add(lines, pts);
+  S.beamObjs = { lines, pts };
+}
+
+// ---------------------------------------------------------------- state
+const S = {
+  data: null, fileIdx: 0, file: null,
+  trial: 0,          // index into the file's trial rows (/eval or the grid pair's /trials)
+  step: 0,           // step number in the file (0 = reset state)
+  frac: 0,           // fractional step while playing
+  playing: false, speed: 4, filter: "all", overlay: true, follow: false, showBeams: true,
+  direction: 0, pair: -1, trialRows: [],
+};
+
+function filterOk(outcome) {
+  return S.filter === "all" || ["arrived", "collision", "time-out"][outcome] === S.filter;
+}
+
+// The trajectory run [start, count] of trial index `i` of the current eval file, or null.
+function runOf(f, i) {
+  const tr = f.trajectory;
+  if (!tr) return null;
+  const id = f.eval.trial[i];
+  return f.runByTrial.get(id) ?? null;
+}
+
+function selectFile(i) {
+  S.fileIdx = i;
+  const f = S.data.files[i];
+  S.file = f;
+  S.trial = 0; S.step = 0; S.frac = 0; S.playing = false; S.pair = -1;
+  $("file").value = String(i);
+  $("curves").style.display = f.kind === "train" ? "block" : "none";
+  renderer.domElement.style.display = f.kind === "train" ? "none" : "block";
+  $("direction").style.display = f.kind === "grid" ? "" : "none";
+  $("hud").style.display = f.kind === "train" ? "none" : "";
+  $("bar").style.visibility = f.kind === "train" ? "hidden" : "visible";
+  if (f.kind === "train") { clearLayer("paths"); clearLayer("cells"); renderInfo(); showCurves(); renderList(); return; }
+  buildTank(f.scene);
+  buildVehicle(f.scene);
+  const hw = f.scene.tank_half_width;
+  camera.position.set(1.35 * hw, -2.1 * hw, 1.5 * hw);
+  controls.target.set(0, 0, 0.5);
+  controls.update();
+  if (f.kind === "eval") {
+    buildMarkers(f.scene.start, f.scene.target, f.scene);
+    clearLayer("cells");
+    buildPaths();
+    selectTrial(0);
+  } else {
+    clearLayer("paths");
+    buildGrid(f);
+    selectPair(-1);
+  }
+  renderInfo();
+}
+
+// Every trial's path (dim, when "all trials" is on and its outcome passes the filter), and the
+// selected trial's: its whole path and, brighter, the part flown up to the current step.
+function buildPaths() {
+  const f = S.file;
+  const g = clearLayer("paths");
+  S.pathObjs = [];
+  if (!f.trajectory) return;
+  const tr = f.trajectory;
+  const n = f.eval.trial.length;
+  for (let i = 0; i < n; i++) {
+    const run = runOf(f, i);
+    if (!run) { S.pathObjs.push(null); continue; }
+    const [start, count] = run;
+    const geo = new THREE.BufferGeometry();
+    geo.setAttribute("position", new THREE.BufferAttribute(tr.position.subarray(3 * start, 3 * (start + count)), 3));
+    geo.setAttribute("color", new THREE.BufferAttribute(G.mediumColours(tr.medium, start, count, 0.45), 3));
+    const line = new THREE.Line(geo, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.55 }));
+    line.userData.trial = i;
+    g.add(line);
+    S.pathObjs.push(line);
+  }
+  const cur = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ vertexColors: true }));
+  cur.name = "current";
+  cur.frustumCulled = false;
+  g.add(cur);
+  S.curPath = cur;
+}
+
+function updatePathVisibility() {
+  const f = S.file;
+  if (!S.pathObjs) return;
+  S.pathObjs.forEach((l, i) => { if (l) l.visible = S.overlay && filterOk(f.eval.outcome[i]) && i !== S.trial; });
+}
+
+function selectTrial(i) {
+  const f = S.file;
+  S.trial = i; S.step = 0; S.frac = 0;
+  if (f.kind === "eval") {
+    const run = runOf(f, i);
+    if (run && S.curPath) {
+      const [start, count] = run;
+      const tr = f.trajectory;
+      const geo = new THREE.BufferGeometry();
+      geo.setAttribute("position", new THREE.BufferAttribute(tr.position.subarray(3 * start, 3 * (start + count)), 3));
+      geo.setAttribute("color", new THREE.BufferAttribute(G.mediumColours(tr.medium, start, count, 1), 3));
+      S.curPath.geometry.dispose();
+      S.curPath.geometry = geo;
+      S.curPath.visible = true;
+    } else if (S.curPath) S.curPath.visible = false;
+    updatePathVisibility();
+  }
+  const steps = maxStep();
+  $("slider").max = String(steps);
+  renderList();
+  setStep(0);
+}
+
+function maxStep() {
+  const f = S.file;
+  if (f.kind === "eval") return f.eval.steps[S.trial] ?? 0;
+  return 0;
+}
+
+// Puts the vehicle, the beams, the surface and the HUD at step k (fractional while playing).
+function setStep(k) {
+  const f = S.file;
+  const maxk = maxStep();
+  k = Math.max(0, Math.min(maxk, k));
+  S.step = Math.floor(k);
+  S.frac = k;
+  $("slider").value = String(S.step);
+  const run = f.kind === "eval" ? runOf(f, S.trial) : null;
+  let hud = "";
+  if (!run) {
+    const p = S.file.kind === "grid" && S.pair >= 0 ? row(f.grid.pairs.start, S.pair) : f.scene.start;
+    vehicle.position.set(p[0], p[1], p[2]);
+    vehicle.quaternion.setFromAxisAngle(new THREE.Vector3(0, 0, 1), f.scene.start_yaw || 0);
+    S.vehicleRow = -1;
+    S.beamObjs.lines.visible = S.beamObjs.pts.visible = false;
+    hud = f.kind === "eval" ? "no trajectories in this file\n(written with --no-trajectories):\noutcomes only" : "";
+  } else {
+    const tr = f.trajectory;
+    const [start, count] = run;
+    const r = G.rowAtStep(tr.step, start, count, S.step);
+    S.vehicleRow = r;
+    const P = tr.position, Q = tr.orientation;
+    let px = P[3 * r], py = P[3 * r + 1], pz = P[3 * r + 2];
+    const q = new THREE.Quaternion(Q[4 * r + 1], Q[4 * r + 2], Q[4 * r + 3], Q[4 * r]);
+    // between two rows while playing: interpolated, so that playback is smooth
+    const r2 = Math.min(r + 1, start + count - 1);
+    if (S.playing && r2 > r && k > tr.step[r]) {
+      const a = (k - tr.step[r]) / (tr.step[r2] - tr.step[r]);
+      px += a * (P[3 * r2] - px); py += a * (P[3 * r2 + 1] - py); pz += a * (P[3 * r2 + 2] - pz);
+      q.slerp(new THREE.Quaternion(Q[4 * r2 + 1], Q[4 * r2 + 2], Q[4 * r2 + 3], Q[4 * r2]), a);
+    }
+    const before = vehicle.position.clone();
+    vehicle.position.set(px, py, pz);
+    vehicle.quaternion.copy(q);
+    if (S.follow) {
+      const d = vehicle.position.clone().sub(before);
+      camera.position.add(d);
+      controls.target.add(d);
+    }
+    updateBeams(f, r);
+    setWaterTime(tr.time[r]);
+    S.curPath.geometry.setDrawRange(0, r - start + 1);
+    const med = tr.medium[r] ? "water" : "air";
+    hud = `trial ${f.eval.trial[S.trial]}  step ${tr.step[r]} / ${f.eval.steps[S.trial]}   t ${fmt(tr.time[r], 1)} s\n` +
+      `x ${fmt(P[3 * r], 2)}  y ${fmt(P[3 * r + 1], 2)}  z ${fmt(P[3 * r + 2], 2)} m   ${med}\n` +
+      `distance to target ${fmt(tr.distance[r], 2)} m` + (tr.reward ? `   reward ${fmt(tr.reward[r], 2)}` : "") +
+      (tr.linear_velocity ? `\nspeed ${fmt(Math.hypot(tr.linear_velocity[3 * r], tr.linear_velocity[3 * r + 1], tr.linear_velocity[3 * r + 2]), 2)} m/s` : "") +
+      `   min range ${fmt(Math.min(...row(tr.ranges, r)), 2)} m`;
+    if (tr.step[r] === f.eval.steps[S.trial]) hud += `\nend: ${G.outcomeText(f.eval.outcome[S.trial], f.eval.collision_cause[S.trial])}`;
+  }
+  $("hud").textContent = hud;
+  $("steplabel").textContent = f.kind === "eval" ? `step ${S.step} / ${maxk}` : "";
+  $("play").innerHTML = S.playing ? "&#10074;&#10074;" : "&#9654;";
+}
+
+function updateBeams(f, r) {
+  const tr = f.trajectory;
+  const sc = f.scene;
+  const { lines, pts } = S.beamObjs;
+  const pos = row(tr.position, r), quat = row(tr.orientation, r), ranges = row(tr.ranges, r);
+  const rangeMax = tr.medium[r] ? sc.sensor.range_max_water : sc.sensor.range_max;
+  const rays = G.beamRays(pos, quat, ranges, sc.sensor, rangeMax);
+  const lp = lines.geometry.attributes.position.array, lc = lines.geometry.attributes.color.array;
+  const pp = pts.geometry.attributes.position.array;
+  let nh = 0;
+  rays.forEach((b, i) => {
+    lp.set(b.origin, 6 * i); lp.set(b.end, 6 * i + 3);
+    const c = b.hit ? [1, 0.88, 0.4] : [0.35, 0.4, 0.5];
+    lc.set(c, 6 * i); lc.set(c, 6 * i + 3);
+    if (b.hit) { pp.set(b.end, 3 * nh); nh++; }
+  });
+  lines.geometry.attributes.position.needsUpdate = true;
+  lines.geometry.attributes.color.needsUpdate = true;
+  pts.geometry.attributes.position.needsUpdate = true;
+  pts.geometry.setDrawRange(0, nh);
+  lines.visible = pts.visible = S.showBeams;
+  S.beamHits = nh;
+}
+
+// ---------------------------------------------------------------- grid files
+function buildGrid(f) {
+  const g = clearLayer("cells");
+  const P = f.grid.pairs;
+  const n = P.pair.length;
+  const dirs = f.grid.directions.split(",").filter(Boolean);
+  const sel = $("direction");
+  sel.innerHTML = dirs.map((d, i) => `<option value="${i}">${d.replace("_", " → ")}</option>`).join("");
+  S.direction = Math.max(0, [...new Set(P.direction)].sort()[0] ?? 0);
+  sel.value = String(dirs.indexOf(["air_water", "water_air"][S.direction]));
+  const size = (f.grid.spacing > 0 ? f.grid.spacing : 1) * 0.86;
+  S.cellObjs = [];
+  for (let i = 0; i < n; i++) {
+    const [cx, cy] = row(P.cell, i);
+    // the cell sits at the z of the pair's end that the grid varies
+    const s = row(P.start, i), t = row(P.target, i);
+    const end = Math.hypot(s[0] - cx, s[1] - cy) < Math.hypot(t[0] - cx, t[1] - cy) ? s : t;
+    const c = G.successColour(P.success_fraction[i]);
+    const m = new THREE.Mesh(new THREE.PlaneGeometry(size, size),
+      new THREE.MeshBasicMaterial({ color: new THREE.Color(c[0], c[1], c[2]), transparent: true, opacity: 0.85, side: THREE.DoubleSide }));
+    m.position.set(cx, cy, end[2]);
+    m.userData.pair = i;
+    g.add(m);
+    S.cellObjs.push(m);
+  }
+  updateCells();
+}
+
+function updateCells() {
+  const P = S.file.grid.pairs;
+  S.cellObjs.forEach((m, i) => {
+    m.visible = P.direction[i] === S.direction;
+    m.scale.setScalar(i === S.pair ? 1.12 : 1);
+  });
+}
+
+function selectPair(i) {
+  const f = S.file;
+  S.pair = i;
+  const P = f.grid.pairs, T = f.grid.trials;
+  S.trialRows = [];
+  if (i >= 0) {
+    for (let k = 0; k < T.pair.length; k++) if (T.pair[k] === P.pair[i]) S.trialRows.push(k);
+    buildMarkers(row(P.start, i), row(P.target, i), f.scene);
+  } else {
+    clearLayer("markers");
+  }
+  updateCells();
+  S.trial = 0;
+  renderList();
+  renderInfo();
+  setStep(0);
+}
+
+// An eval file given beside the grid that flew exactly this pair with the same seeds replays
+// its trials; otherwise the page gives the command that flies them.
+function matchingEval(i) {
+  const f = S.file, P = f.grid.pairs;
+  const s = row(P.start, i), t = row(P.target, i);
+  const near = (a, b) => a.every((x, k) => Math.abs(x - b[k]) < 1e-9);
+  return S.data.files.findIndex((e) => e.kind === "eval" && e.trajectory && e.seed === f.seed &&
+    near(e.scene.start, s) && near(e.scene.target, t));
+}
+
+// ---------------------------------------------------------------- side panel
+function renderInfo() {
+  const f = S.file;
+  const info = $("info");
+  info.innerHTML = "";
+  const add = (text, cls) => info.appendChild(el("div", cls ? { class: cls } : {}, text));
+  add(`${f.name}: ${f.kind}, ${f.method}, ${f.scenario}${f.scene.test ? ", test " + f.scene.test : ""}, seed ${f.seed}`);
+  if (!f.complete) add("incomplete run (complete = 0): what it wrote before it stopped", "note");
+  if (f.kind === "eval") {
+    const n = f.eval.trial.length;
+    const ok = f.eval.success.reduce((a, b) => a + b, 0);
+    add(`${n} trials, ${ok} arrived (${fmt((100 * ok) / Math.max(1, n), 1)} %)`);
+    if (!f.trajectory) add("This file was written with --no-trajectories: no flights to replay, the outcomes only.", "note");
+    else if (f.trajectory.stride > 1)
+      add(`Decimated: every ${f.trajectory.stride}th step of each trial (and its last) is shown, ${f.trajectory.rows} of ${f.trajectory.rows_in_file} rows (--max-rows ${S.data.max_rows}).`, "note");
+    add(`path colour: air orange, water blue`);
+  } else if (f.kind === "grid") {
+    const P = f.grid.pairs;
+    add(`${P.pair.length} pairs (cells × directions), ${f.grid.trials_per_pair} trials each. Cell colour: success, red 0 → green 1. Click a cell.`);
+    if (S.pair >= 0) {
+      const i = S.pair;
+      const s = row(P.start, i), t = row(P.target, i);
+      add(`pair ${P.pair[i]}: ${P.successes[i]} / ${P.trials[i]} arrived\nstart ${s.map((x) => fmt(x, 2)).join(", ")}  target ${t.map((x) => fmt(x, 2)).join(", ")}`);
+      const m = matchingEval(i);
+      if (m >= 0) {
+        const b = el("button", {}, `replay these trials (${S.data.files[m].name})`);
+        b.onclick = () => selectFile(m);
+        info.appendChild(b);
+      } else {
+        add(`Grid files keep no trajectories. To replay this pair:\nhuauv eval CONFIG${f.checkpoint ? " --checkpoint " + f.checkpoint : ""} --start ${s.join(",")} --target ${t.join(",")} --trials ${f.grid.trials_per_pair} --seed ${f.seed} --out pair${P.pair[i]}.h5\nhuauv view ${f.name} pair${P.pair[i]}.h5`, "note");
+      }
+    }
+  } else {
+    const n = f.episodes.episode.length;
+    add(`${n} episodes${f.episodes_requested > 0 ? " of " + f.episodes_requested : ""}`);
+  }
+}
+
+function renderFilters() {
+  const box = $("filters");
+  box.innerHTML = "";
+  const f = S.file;
+  const outcomes = f.kind === "eval" ? f.eval.outcome : f.kind === "grid" ? S.trialRows.map((k) => f.grid.trials.outcome[k]) : [];
+  for (const name of ["all", "arrived", "collision", "time-out"]) {
+    const n = name === "all" ? outcomes.length : Array.from(outcomes).filter((o) => G.OUTCOMES[o] === name).length;
+    const b = el("button", S.filter === name ? { class: "on" } : {}, `${name} ${n}`);
+    b.onclick = () => { S.filter = name; renderList(); updatePathVisibility(); };
+    box.appendChild(b);
+  }
+}
+
+function renderList() {
+  const f = S.file;
+  renderFilters();
+  const list = $("list");
+  list.innerHTML = "";
+  if (f.kind === "train") return;
+  const tab = el("table");
+  tab.innerHTML = "<thead><tr><th>trial</th><th>outcome</th><th>t_air s</th><th>t_under s</th><th>steps</th></tr></thead>";
+  const body = el("tbody");
+  const src = f.kind === "eval" ? f.eval : f.grid.trials;
+  const rows = f.kind === "eval" ? Array.from(f.eval.trial, (_, i) => i) : S.trialRows;
+  S.listed = 0;
+  rows.forEach((k, i) => {
+    if (!filterOk(src.outcome[k])) return;
+    S.listed++;
+    const tr = el("tr", i === S.trial && f.kind === "eval" ? { class: "sel" } : {});
+    tr.innerHTML = `<td>${src.trial[k]}</td><td class="o${src.outcome[k]}">${G.outcomeText(src.outcome[k], src.collision_cause[k])}</td>` +
+      `<td>${fmt(src.t_air[k])}</td><td>${fmt(src.t_under[k])}</td><td>${src.steps[k]}</td>`;
+    if (f.kind === "eval") tr.onclick = () => selectTrial(i);
+    body.appendChild(tr);
+  });
+  tab.appendChild(body);
+  list.appendChild(tab);
+  list.querySelector("tr.sel")?.scrollIntoView({ block: "nearest" });
+}
+
+function showCurves() {
+  const c = $("curves");
+  S.curves = drawCurves(c, S.file.episodes);
+}
+
+function legend() {
+  $("legend").innerHTML =
+    `<span class="sw" style="background:#ff9e1a"></span>air <span class="sw" style="background:#268cff"></span>water ` +
+    `<span class="sw" style="background:#3fbf6f"></span>start <span class="sw" style="background:#ff3b3b"></span>target ` +
+    `<span class="sw" style="background:#ffe066"></span>beam hits`;
+}
+
+// ---------------------------------------------------------------- controls and loop
+function wire() {
+  $("file").innerHTML = S.data.files.map((f, i) => `<option value="${i}">${f.name} (${f.kind})</option>`).join("");
+  $("file").onchange = (e) => selectFile(Number(e.target.value));
+  $("overlay").onchange = (e) => { S.overlay = e.target.checked; updatePathVisibility(); };
+  $("follow").onchange = (e) => { S.follow = e.target.checked; if (S.follow) { controls.target.copy(vehicle.position); controls.update(); } };
+  $("beams").onchange = (e) => { S.showBeams = e.target.checked; setStep(S.step); };
+  $("direction").onchange = (e) => {
+    const d = S.file.grid.directions.split(",")[Number(e.target.value)];
+    S.direction = d === "water_air" ? 1 : 0;
+    selectPair(-1);
+  };
+  $("play").onclick = () => (S.playing ? pause() : play());
+  $("back").onclick = () => { pause(); setStep(S.step - 1); };
+  $("fwd").onclick = () => { pause(); setStep(S.step + 1); };
+  $("speed").onchange = (e) => { S.speed = Number(e.target.value); };
+  $("slider").oninput = (e) => { pause(); setStep(Number(e.target.value)); };
+  window.addEventListener("keydown", (e) => {
+    if (e.target.tagName === "SELECT") return;
+    if (e.key === " ") { e.preventDefault(); S.playing ? pause() : play(); }
+    if (e.key === "," || e.key === "ArrowLeft") { pause(); setStep(S.step - 1); }
+    if (e.key === "." || e.key === "ArrowRight") { pause(); setStep(S.step + 1); }
+  });
+  // A click (not a drag) on a grid cell selects its pair.
+  let down = null;
+  renderer.domElement.addEventListener("pointerdown", (e) => { down = [e.clientX, e.clientY]; });
+  renderer.domElement.addEventListener("pointerup", (e) => {
+    if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || S.file.kind !== "grid") return;
+    const r = renderer.domElement.getBoundingClientRect();
+    const ray = new THREE.Raycaster();
+    ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
+    const hit = ray.intersectObjects(S.cellObjs.filter((m) => m.visible))[0];
+    if (hit) selectPair(hit.object.userData.pair);
+  });
+}
+
+function play() {
+  if (S.file.kind !== "eval" || !runOf(S.file, S.trial)) return;
+  if (S.step >= maxStep()) setStep(0);
+  S.playing = true;
+  S.last = performance.now();
+  setStep(S.frac);
+}
+function pause() {
+  if (!S.playing) return;
+  S.playing = false;
+  setStep(S.step);
+}
+
+function frame(now) {
+  if (S.playing) {
+    const dt = (now - S.last) / 1000;
+    S.last = now;
+    const k = S.frac + (dt * S.speed) / S.file.scene.step_duration; // 1x: real time
+    if (k >= maxStep()) { S.playing = false; setStep(maxStep()); } else setStep(k);
+  }
+  if (S.file && S.file.kind !== "train") {
+    if (!S.file.trajectory && water?.waves?.amplitude > 0) setWaterTime(now / 1000);
+    controls.update();
+    renderer.render(scene, camera);
+  }
+  requestAnimationFrame(frame);
+}
+
+// ---------------------------------------------------------------- test interface
+function state() {
+  const f = S.file;
+  const st = { file: S.fileIdx, kind: f.kind, trial: S.trial, step: S.step, playing: S.playing, speed: S.speed, filter: S.filter };
+  if (f.kind === "eval") {
+    Object.assign(st, {
+      trials: f.eval.trial.length, steps: f.eval.steps[S.trial], row: S.vehicleRow,
+      trajectoryRows: f.trajectory ? f.trajectory.rows : 0, hasTrajectories: !!f.trajectory,
+      stride: f.trajectory ? f.trajectory.stride : 1, listed: S.listed, beamHits: S.beamHits ?? 0,
+      pathsVisible: (S.pathObjs || []).filter((l) => l && l.visible).length,
+    });
+  }
+  st.vehicle = vehicle ? [vehicle.position.x, vehicle.position.y, vehicle.position.z] : null;
+  st.quaternion = vehicle ? [vehicle.quaternion.w, vehicle.quaternion.x, vehicle.quaternion.y, vehicle.quaternion.z] : null;
+  if (f.kind === "grid") {
+    const byDir = {};
+    for (const d of f.grid.pairs.direction) byDir[d] = (byDir[d] || 0) + 1;
+    Object.assign(st, {
+      cellsBuilt: S.cellObjs.length, cellsVisible: S.cellObjs.filter((m) => m.visible).length,
+      cellsByDirection: byDir, direction: S.direction, pair: S.pair, trialsListed: S.listed,
+    });
+  }
+  if (f.kind === "train") Object.assign(st, S.curves);
+  return st;
+}
+
+function project(p) {
+  camera.updateMatrixWorld();
+  const v = new THREE.Vector3(p[0], p[1], p[2]).project(camera);
+  const r = renderer.domElement.getBoundingClientRect();
+  return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height, v.z];
+}
+
+function expose() {
+  Object.assign(api, {
+    files: S.data.files.map((f) => ({ name: f.name, kind: f.kind, path: f.path })),
+    state, project,
+    selectFile, selectTrial, setStep: (k) => { pause(); setStep(k); }, play, pause,
+    stepBy: (d) => { pause(); setStep(S.step + d); },
+    setSpeed: (x) => { S.speed = x; },
+    setFilter: (name) => { S.filter = name; renderList(); updatePathVisibility(); },
+    setDirection: (d) => { S.direction = d; selectPair(-1); },
+    selectPair, setFollow: (on) => { $("follow").checked = on; $("follow").onchange({ target: { checked: on } }); },
+    setLayer: (name, on) => { layer(name).visible = on; },
+    // camera placement for screenshots: from `eye` looking at `at`
+    lookAt: (eye, at) => { camera.position.set(...eye); controls.target.set(...at); controls.update(); },
+    // the point of trial i's path at step k, from the embedded data
+    pathPoint: (i, k) => {
+      const run = runOf(S.file, i);
+      const r = G.rowAtStep(S.file.trajectory.step, run[0], run[1], k);
+      return row(S.file.trajectory.position, r);
+    },
+    cellCentre: (i) => { const m = S.cellObjs[i]; return [m.position.x, m.position.y, m.position.z]; },
+    renderNow: () => { controls.update(); renderer.render(scene, camera); },
+  });
+}
+
+function main() {
+  layout();
+  try {
+    const text = document.getElementById("huauv-data").textContent;
+    S.data = decodeData(text);
+    for (const f of S.data.files) {
+      if (f.kind === "eval" && f.trajectory) f.runByTrial = new Map(f.trajectory.runs.map(([t, s, n]) => [t, [s, n]]));
+    }
+    initThree();
+    wire();
+    legend();
+    selectFile(0);
+    expose();
+    api.openMs = performance.now() - t0;
+    api.ready = true;
+    requestAnimationFrame(frame);
+  } catch (e) {
+    api.error = String(e && e.stack ? e.stack : e);
+    document.body.appendChild(el("pre", { class: "err" }, "huauv view: " + api.error));
+    console.error(e);
+  }
+}
+
+main();
