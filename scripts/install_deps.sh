@@ -14,6 +14,22 @@ PKGS=(
   # examples/sac_cleanrl.py and its test only (the test is skipped without them)
   python3-torch libopenblas0-pthread
 )
+# huauv view (docs/viewer.md): Debian's chromium for its browser test, and Debian's nodejs and
+# npm for the page's build, unless a node with its own npm is installed (Debian's npm would
+# conflict with it).
+PKGS+=(chromium)
+command -v node >/dev/null || PKGS+=(nodejs)
+command -v npm >/dev/null || PKGS+=(npm)
+# The page's npm packages (viewer/package-lock.json), whenever the lock file is newer than the
+# install: the build bundles from them with no network.
+viewer_npm() {
+  local v
+  v="$(cd "$(dirname "$0")/.." && pwd)/viewer"
+  if [ ! -f "$v/node_modules/.package-lock.json" ] || [ "$v/package-lock.json" -nt "$v/node_modules/.package-lock.json" ]; then
+    echo "install_deps: npm ci in viewer/"
+    (cd "$v" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
 # Optional group: the Snakemake workflow and the SLURM test (scripts/slurm_local.sh).
 if [ "${1:-}" = "--slurm" ]; then
   PKGS+=(munge slurm-wlm snakemake procps)
@@ -26,6 +42,7 @@ for p in "${PKGS[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install_deps: all ${#PKGS[@]} packages present"
+  viewer_npm
   exit 0
 fi
 echo "install_deps: installing ${missing[*]}"
@@ -34,3 +51,4 @@ SUDO=""
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+viewer_npm
