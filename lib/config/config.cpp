@@ -68,6 +68,11 @@ const EnumNames<CurrentModel> kCurrents{{{"none", CurrentModel::none},
                                          {"ou", CurrentModel::ou}}};
 const EnumNames<CriticLoss> kCriticLosses{{{"huber", CriticLoss::huber}, {"mse", CriticLoss::mse}}};
 const EnumNames<AgentNoise> kNoises{{{"ou", AgentNoise::ou}, {"gaussian", AgentNoise::gaussian}}};
+const EnumNames<StartSampling> kStartSamplings{{{"fixed", StartSampling::fixed}, {"tank", StartSampling::tank}}};
+const EnumNames<HerStrategy> kHerStrategies{{{"none", HerStrategy::none},
+                                             {"future", HerStrategy::future},
+                                             {"final", HerStrategy::final_goal},
+                                             {"episode", HerStrategy::episode}}};
 const EnumNames<Method> kMethods{{{"lee", Method::lee},
                                   {"ddpg", Method::ddpg},
                                   {"sac", Method::sac},
@@ -570,6 +575,13 @@ void fields(V& v, TaskParams& p) {
   v("goal_clear_start", p.goal_clear_start, nonneg);
   v("goal_clear_previous", p.goal_clear_previous, nonneg);
   v("goal_clear_riser", p.goal_clear_riser, nonneg);
+  v("start_sampling", p.start_sampling, kStartSamplings);
+  v("tank_clearance", p.tank_clearance, nonneg);
+}
+template <class V>
+void fields(V& v, HerParams& p) {
+  v("strategy", p.strategy, kHerStrategies);
+  v("k", p.k, Range{1, 64});
 }
 template <class V>
 void fields(V& v, AgentParams& p) {
@@ -586,6 +598,7 @@ void fields(V& v, AgentParams& p) {
   v("updates_per_step", p.updates_per_step, nonneg);
   v("arrival_repeats", p.arrival_repeats, Range{1, 100});
   v("mirror_augmentation", p.mirror_augmentation);
+  v.section("her", p.her);
   v("grad_clip", p.grad_clip, nonneg);
   v("critic_loss", p.critic_loss, kCriticLosses);
   v("noise", p.noise, kNoises);
@@ -981,6 +994,12 @@ void validate_impl(const ExperimentConfig& c, const ParseContext& ctx) {
     if (r[0] > r[1]) fail(std::string("task.") + k, "lower bound exceeds upper bound");
   }
   if (c.agent.batch_size > c.agent.buffer_size) fail("agent.batch_size", "must not exceed agent.buffer_size");
+  if (c.agent.her.strategy != HerStrategy::none && c.task.teleport_on_arrival)
+    fail("agent.her.strategy",
+         "cannot relabel with task.teleport_on_arrival: the flight after a teleport is not the flight to another target");
+  if (c.task.start_sampling == StartSampling::tank && c.task.tank_clearance < c.task.collision_range)
+    fail("task.tank_clearance", "must be at least task.collision_range (" + fmt_num(c.task.collision_range) +
+                                    "), or a sampled start would be a collision at its first scan");
   if (c.eval.explore && c.method == Method::lee)
     fail("eval.explore", "method lee has no exploration; set it for ddpg, sac or td3 only");
   if (c.eval.continue_training && c.method == Method::lee)

@@ -179,6 +179,11 @@ struct LeeParams {
   // inertia for the controller model = VehicleParams::inertia (docs/model.md §4 "J as above")
 };
 
+// Where training episodes start (docs/navigator.md). fixed: the scenario's start pose, the
+// paper's protocol. tank: a start and a yaw drawn each episode over the tank's free space, in
+// the medium opposite the episode's first target, and targets over the same space.
+enum class StartSampling { fixed, tank };
+
 // docs/model.md §4-§5: action scaling, reward, termination, training goal sampler.
 struct TaskParams {
   double step_duration = 0.2;   // one scan, docs/model.md §3
@@ -207,11 +212,26 @@ struct TaskParams {
   double goal_clear_start = 0.6;
   double goal_clear_previous = 1.0;
   double goal_clear_riser = 1.0;
+  // start_sampling: tank (docs/navigator.md): starts and targets keep this distance from the
+  // walls and riser surfaces (default: collision_range + arrival_radius, the success maps' cells'),
+  // each target keeps goal_clear_previous from the previous one (the first: from the start),
+  // horizontally; heights from goal_z_air / goal_z_water; goal_x, goal_y and goal_clear_start
+  // are not used.
+  StartSampling start_sampling = StartSampling::fixed;
+  double tank_clearance = 0.85;
 };
 
 enum class Method { lee, ddpg, sac, td3 };
 enum class CriticLoss { huber, mse };
 enum class AgentNoise { ou, gaussian };
+// Hindsight Experience Replay (Andrychowicz et al. 2017; docs/navigator.md): which achieved
+// positions of an episode's target segment replace its target. none: off (the paper).
+enum class HerStrategy { none, future, final_goal, episode };
+
+struct HerParams {
+  HerStrategy strategy = HerStrategy::none;
+  int k = 4;  // relabelled copies per transition (future, episode); final stores one
+};
 
 // docs/model.md §6 (issue 3): networks and optimisation. Paper preset is the default.
 struct AgentParams {
@@ -231,6 +251,7 @@ struct AgentParams {
   double updates_per_step = 1.0;
   int arrival_repeats = 3;      // arrival transitions pushed this many times
   bool mirror_augmentation = false;  // also store each transition reflected in y (docs/mirror_augmentation.md)
+  HerParams her{};              // goal relabelling at episode end (docs/navigator.md)
   double grad_clip = 0.0;       // 0 = off (global L2 norm)
   // Left out of a config: default_critic_loss(), as tau.
   std::optional<CriticLoss> critic_loss;

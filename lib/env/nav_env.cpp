@@ -26,8 +26,34 @@ double wrap_pi(double a) {
   return a - M_PI;
 }
 Vector3 to_vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
-constexpr std::uint64_t kGoalStream = 101;
+constexpr std::uint64_t kGoalStream = 101;  // fixed starts (shares its id with the wind: kept for bit-identity)
+constexpr std::uint64_t kTankStream = 104;  // start_sampling: tank, starts and targets (its own stream)
 }  // namespace
+
+void target_features(const Vector3& position, double yaw, const Vector3& target, float* out3) {
+  const Vector3 d = target - position;
+  const double horizontal = std::hypot(d.x(), d.y());
+  out3[0] = static_cast<float>(wrap_pi(std::atan2(d.y(), d.x()) - yaw));
+  out3[1] = static_cast<float>(std::atan2(d.z(), horizontal));
+  out3[2] = static_cast<float>(d.norm());
+}
+
+TaskReward task_reward(const TaskParams& t, bool training, bool collision, const Vector3& before,
+                       const Vector3& after, const Vector3& target) {
+  TaskReward r;
+  if (collision) {
+    r.reward = t.reward_collide;
+    return r;
+  }
+  if ((after - target).norm() < (training ? t.train_arrival_radius : t.arrival_radius)) {
+    r.arrived = true;
+    r.reward = t.reward_arrive;
+    return r;
+  }
+  // Optional progress shaping (training only, off by default): k * (d_before - d_after).
+  if (training && t.progress_reward > 0.0) r.reward += t.progress_reward * ((before - target).norm() - (after - target).norm());
+  return r;
+}
 
 NavEnv::NavEnv(const ExperimentConfig& cfg)
     : cfg_(cfg),
@@ -47,6 +73,7 @@ void NavEnv::reset(const Vector3& start, double start_yaw, const Vector3& target
   sim_->reset(start, start_yaw, seed);
   ep_ = EpisodeState{};
   ep_.start = start;
+  ep_.start_yaw = start_yaw;
   ep_.target = target;
   ep_.scan = sim_->range_scan();
   update_observation();
@@ -54,13 +81,22 @@ void NavEnv::reset(const Vector3& start, double start_yaw, const Vector3& target
 
 void NavEnv::reset_training(std::uint64_t seed, std::uint64_t episode_index) {
   const Scenario& s = cfg_.scenario;
-  sim_->reset(to_vec(s.start), s.start_yaw, seed);
   ep_ = EpisodeState{};
-  ep_.start = to_vec(s.start);
   ep_.training = true;
   ep_.episode_index = episode_index;
-  goal_rng_.reseed(Rng::derive(seed, kGoalStream));
-  ep_.target = to_vec(s.start);  // "previous target" for the first draw's clearance rule
+  if (cfg_.task.start_sampling == StartSampling::tank) {
+    // The first leg crosses the surface: the start is in the medium the first target is not.
+    goal_rng_.reseed(Rng::derive(seed, kTankStream));
+    const bool first_water = (episode_index % 2) == 0;
+    ep_.start = sample_tank_point(!first_water, {}, 0.0, goal_rng_);
+    ep_.start_yaw = goal_rng_.uniform(-M_PI, M_PI);
+  } else {
+    goal_rng_.reseed(Rng::derive(seed, kGoalStream));
+    ep_.start = to_vec(s.start);
+    ep_.start_yaw = s.start_yaw;
+  }
+  sim_->reset(ep_.start, ep_.start_yaw, seed);
+  ep_.target = ep_.start;  // "previous target" for the first draw's clearance rule
   draw_training_target();
   ep_.scan = sim_->range_scan();
   update_observation();
@@ -87,10 +123,41 @@ Vector3 NavEnv::sample_goal(bool water, const Vector3& previous, Rng& rng) const
   throw std::runtime_error("goal sampler: no admissible target in task.goal_x/goal_y after 100000 draws");
 }
 
+Vector3 NavEnv::sample_tank_point(bool water, const std::vector<Vector3>& avoid, double clear, Rng& rng) const {
+  const TaskParams& t = cfg_.task;
+  const Scenario& s = cfg_.scenario;
+  const auto& zr = water ? t.goal_z_water : t.goal_z_air;
+  const double half = s.tank_half_width - t.tank_clearance;
+  if (half <= 0.0) throw std::runtime_error("tank sampler: task.tank_clearance leaves no room inside the tank");
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    const double x = rng.uniform(-half, half);
+    const double y = rng.uniform(-half, half);
+    const double z = rng.uniform(zr[0], zr[1]);
+    bool ok = true;
+    for (const Riser& r : s.risers)
+      ok &= !(z >= r.z_min - t.tank_clearance && z <= r.z_max + t.tank_clearance &&
+              std::hypot(x - r.x, y - r.y) < r.radius + t.tank_clearance);
+    for (const Vector3& a : avoid) ok &= std::hypot(x - a.x(), y - a.y()) >= clear;
+    if (ok) return {x, y, z};
+  }
+  throw std::runtime_error("tank sampler: no admissible point after 100000 draws (task.tank_clearance too large?)");
+}
+
 void NavEnv::draw_training_target() {
   const bool water = ((ep_.episode_index + static_cast<std::uint64_t>(ep_.targets_drawn)) % 2) == 0;
-  ep_.target = sample_goal(water, ep_.target, goal_rng_);
+  if (cfg_.task.start_sampling == StartSampling::tank) {
+    // The first draw's "previous target" is the start, so every leg is at least
+    // goal_clear_previous long horizontally.
+    ep_.target = sample_tank_point(water, {ep_.target}, cfg_.task.goal_clear_previous, goal_rng_);
+  } else {
+    ep_.target = sample_goal(water, ep_.target, goal_rng_);
+  }
   ++ep_.targets_drawn;
+}
+
+void NavEnv::set_target(const Vector3& target) {
+  ep_.target = target;
+  update_observation();
 }
 
 double NavEnv::distance_to_target() const { return (sim_->state().position - ep_.target).norm(); }
@@ -100,11 +167,7 @@ void NavEnv::update_observation() {
   const int n = std::min(ep_.scan.count, 20);
   for (int i = 0; i < 20; ++i) obs_[i] = i < n ? static_cast<float>(ep_.scan.range[i]) : 0.0f;
   for (int i = 0; i < 3; ++i) obs_[20 + i] = static_cast<float>(ep_.prev_action[i]);
-  const Vector3 d = ep_.target - st.position;
-  const double horizontal = std::hypot(d.x(), d.y());
-  obs_[23] = static_cast<float>(wrap_pi(std::atan2(d.y(), d.x()) - st.yaw()));
-  obs_[24] = static_cast<float>(std::atan2(d.z(), horizontal));
-  obs_[25] = static_cast<float>(d.norm());
+  target_features(st.position, st.yaw(), ep_.target, obs_.data() + 23);
 }
 
 template <class RefFn>
@@ -137,6 +200,8 @@ StepResult NavEnv::advance(RefFn&& reference, const Eigen::Vector3d& action) {
   }
   ++ep_.step;
   ep_.prev_action = action;
+  // The rule of task_reward, written out here as it always was: the episode return sums these
+  // doubles, and the same arithmetic in another place may round differently (FMA contraction).
   if (r.collision) {
     r.reward = t.reward_collide;
   } else if (distance_to_target() < (ep_.training ? t.train_arrival_radius : t.arrival_radius)) {
@@ -146,7 +211,7 @@ StepResult NavEnv::advance(RefFn&& reference, const Eigen::Vector3d& action) {
     if (ep_.training) {
       // Arrival does not end a training episode: a new target is drawn (docs/model.md §5).
       if (t.teleport_on_arrival) {
-        sim_->reset(to_vec(s.start), s.start_yaw, goal_rng_.next_u64());
+        sim_->reset(ep_.start, ep_.start_yaw, goal_rng_.next_u64());
         ep_.scan = sim_->range_scan();
       }
       draw_training_target();
@@ -201,7 +266,10 @@ YMirror::YMirror(const ExperimentConfig& cfg) : beams_(std::min(cfg.sensor.beams
   if (cfg.wind.enabled && cfg.wind.mu != 0.0) refuse("wind.mu is not 0");
   if (cfg.current.model != CurrentModel::none && cfg.current.velocity[1] != 0.0) refuse("current.velocity has a y component");
   const Scenario& s = cfg.scenario;
-  if (s.start[1] != 0.0 || s.start_yaw != 0.0) refuse("the training start pose is not on y = 0 facing +x");
+  // Tank starts are drawn from a square centred on the tank axis, with a yaw uniform in
+  // [-pi, pi): a distribution symmetric in y.
+  if (cfg.task.start_sampling == StartSampling::fixed && (s.start[1] != 0.0 || s.start_yaw != 0.0))
+    refuse("the training start pose is not on y = 0 facing +x");
   for (const Riser& r : s.risers) {
     bool twin = false;
     for (const Riser& q : s.risers)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "common/rng.hpp"
 #include "config/params.hpp"
@@ -22,6 +23,22 @@ enum class Outcome : int { arrived = 0, collision = 1, timeout = 2, running = -1
 enum class CollisionCause : int { none = 0, range = 1, floor = 2, ceiling = 3, contact = 4 };
 const char* collision_cause_name(CollisionCause c);
 
+// The target part of the observation, obs[23..25] (docs/model.md §5): heading error (needs the
+// yaw), elevation and distance from `position` to `target`. NavEnv and goal relabelling both
+// compute it here, so a relabelled observation is the one NavEnv gives for that target.
+void target_features(const Vector3& position, double yaw, const Vector3& target, float* out3);
+
+// A step's reward and arrival for `target`, given whether the step collided and where it began
+// and ended (docs/model.md §5): collision -> reward_collide; else within the radius (training or
+// test) -> reward_arrive; else 0, plus the training-only progress term. The rule NavEnv::advance
+// applies (there written out, so that its doubles keep their rounding), for goal relabelling.
+struct TaskReward {
+  double reward = 0.0;
+  bool arrived = false;
+};
+TaskReward task_reward(const TaskParams& t, bool training, bool collision, const Vector3& before,
+                       const Vector3& after, const Vector3& target);
+
 struct StepResult {
   double reward = 0.0;
   bool arrived = false;     // reached the current target this step
@@ -35,6 +52,7 @@ struct StepResult {
 struct EpisodeState {
   int step = 0;
   Vector3 start = Vector3::Zero();   // where this episode began (Lee baseline trajectory)
+  double start_yaw = 0.0;
   Vector3 target = Vector3::Zero();
   Eigen::Vector3d prev_action = Eigen::Vector3d::Zero();
   double t_air = 0.0;       // simulated s above the local surface (z > 0 without waves)
@@ -69,8 +87,16 @@ class NavEnv {
   const ExperimentConfig& config() const { return cfg_; }
   Simulator& simulator() { return *sim_; }
 
+  // Replaces the current target and recomputes the observation (the vehicle stays as it is):
+  // what NavEnv gives at this state for another target (goal relabelling's tests).
+  void set_target(const Vector3& target);
+
   // Goal sampler (docs/model.md §5), exposed for tests: draws a target for the given medium.
   Vector3 sample_goal(bool water, const Vector3& previous, Rng& rng) const;
+  // task.start_sampling: tank (docs/navigator.md): a point of the medium's height range whose
+  // horizontal position keeps task.tank_clearance from the walls and from the surface of every
+  // riser that spans its height, and `clear` (> 0) from each of `avoid` horizontally.
+  Vector3 sample_tank_point(bool water, const std::vector<Vector3>& avoid, double clear, Rng& rng) const;
 
  private:
   template <class RefFn>

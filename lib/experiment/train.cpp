@@ -9,6 +9,7 @@
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/checkpoint.hpp"
+#include "experiment/her.hpp"
 #include "experiment/train_run.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
@@ -20,6 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::uint64_t kEpisodeSeedStream = 7;
+constexpr std::uint64_t kHerStream = 105;  // agent.her's goal draws, from the episode seed
 
 // Config identity for resume: everything except the run length must match the checkpoint.
 std::string config_identity(const ExperimentConfig& cfg) {
@@ -115,11 +117,13 @@ class ProgressMeter {
 // One episode of the docs/model.md §5 protocol: act, step, log the step, store the transition and
 // update (training episodes only). Returns the episode's record without the wall time.
 EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEnv& env, rl::Agent& agent,
-                          const std::optional<YMirror>& mirror, TrainLoopState& loop, TrainLog& log) {
+                          const std::optional<YMirror>& mirror, HindsightRelabeller* her, TrainLoopState& loop,
+                          TrainLog& log) {
   const int e = loop.episode;
   const bool is_eval = cfg.train.eval_every > 0 && (e + 1) % cfg.train.eval_every == 0;
-  env.reset_training(Rng::derive(seed, kEpisodeSeedStream + static_cast<std::uint64_t>(e) * 16),
-                     static_cast<std::uint64_t>(e));
+  const std::uint64_t episode_seed = Rng::derive(seed, kEpisodeSeedStream + static_cast<std::uint64_t>(e) * 16);
+  env.reset_training(episode_seed, static_cast<std::uint64_t>(e));
+  if (her) her->begin_episode();
   EpisodeRecord rec;
   rec.episode = e;
   rec.eval = is_eval;
@@ -131,7 +135,10 @@ EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEn
     obs = env.observation();
     agent.act(obs.data(), action_f, !is_eval);
     const Eigen::Vector3d action(action_f[0], action_f[1], action_f[2]);
+    if (her && !is_eval) her->record(obs, action_f, env.vehicle().position, env.vehicle().yaw());
     const StepResult sr = env.step(action);
+    if (her && !is_eval)
+      her->record_outcome(env.observation(), env.vehicle().position, env.vehicle().yaw(), sr.collision, sr.arrived);
     rec.ret += sr.reward;
     rec.arrivals += sr.arrived;
     if (log.logs_steps()) {
@@ -171,6 +178,10 @@ EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEn
       break;
     }
   }
+  if (her && !is_eval) {  // goal relabelling at episode end (experiment/her.hpp)
+    Rng her_rng(Rng::derive(episode_seed, kHerStream));
+    for (const HerTransition& t : her->relabel(her_rng)) store_relabelled(agent, cfg.agent.arrival_repeats, mirror, t);
+  }
   if (!is_eval) agent.end_episode();
   rec.steps = env.episode().step;
   rec.t_air = env.episode().t_air;
@@ -197,6 +208,8 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, 1));
   agent->set_threads(cfg.compute.threads);  // not in config_identity: results are the same
   const std::optional<YMirror> mirror = cfg.agent.mirror_augmentation ? std::optional<YMirror>(cfg) : std::nullopt;
+  std::optional<HindsightRelabeller> her;
+  if (cfg.agent.her.strategy != HerStrategy::none) her.emplace(cfg);
   TrainLoopState loop;
   // Before anything in DIR is read or written, and released after train.h5 is closed (declared
   // first, destroyed last). --resume into a missing DIR creates nothing: it fails just below.
@@ -240,7 +253,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     }
     if (opt.threads_now)
       if (const int n = opt.threads_now(); n >= 1 && n != threads) agent->set_threads(threads = n);
-    EpisodeRecord rec = run_episode(cfg, opt.seed, env, *agent, mirror, loop, *log);
+    EpisodeRecord rec = run_episode(cfg, opt.seed, env, *agent, mirror, her ? &*her : nullptr, loop, *log);
     const double elapsed = meter.elapsed();
     rec.wall_time = meter.wall_time(elapsed);
     loop.wall_time = rec.wall_time;

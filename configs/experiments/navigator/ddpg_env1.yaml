@@ -1,0 +1,4 @@
+# The DDPG navigator on env 1 (results/navigator/; the paper's budget, 1000 episodes).
+base: ../../agents/ddpg_navigator.yaml
+scenario: env1
+train: {episodes: 1000}

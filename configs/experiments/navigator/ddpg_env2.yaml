@@ -1,0 +1,4 @@
+# The DDPG navigator on env 2 (results/navigator/; the paper's budget, 2500 episodes).
+base: ../../agents/ddpg_navigator.yaml
+scenario: env2
+train: {episodes: 2500}
