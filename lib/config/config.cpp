@@ -706,14 +706,40 @@ void Dumper::list(const std::string& key, std::vector<S>& v) {
   e_ << YAML::EndSeq;
 }
 
+// YAML 1.2 requires the keys of a mapping to be unique; yaml-cpp keeps both entries and the
+// merge would silently take the last, so a repeated key (a typo, mostly) is refused.
+void refuse_duplicate_keys(const YAML::Node& n, const std::string& source, const std::string& prefix) {
+  const auto place = [&](const YAML::Mark& m) {
+    return source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  };
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) refuse_duplicate_keys(n[i], source, prefix + "[" + std::to_string(i) + "]");
+  } else if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar()) continue;  // reported as a bad key where the key is read
+      const std::string k = it->first.Scalar();
+      const std::string path = prefix.empty() ? k : prefix + "." + k;
+      const auto [first, fresh] = seen.emplace(k, it->first.Mark());
+      if (!fresh)
+        throw ConfigError(place(it->first.Mark()) + ": " + path + ": duplicate key, already given at " +
+                          place(first->second) + " (YAML keys must be unique; remove one)");
+      refuse_duplicate_keys(it->second, source, path);
+    }
+  }
+}
+
 YAML::Node load_yaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     std::ostringstream o;
     o << source << ":" << (e.mark.line + 1) << ":" << (e.mark.column + 1) << ": YAML syntax error: " << e.msg;
     throw ConfigError(o.str());
   }
+  refuse_duplicate_keys(root, source, "");
+  return root;
 }
 
 std::string read_file(const std::string& path, const std::string& what) {
@@ -1167,6 +1193,37 @@ ConfigOverride parse_set_option(const std::string& arg) {
   return ConfigOverride{option, key, arg.substr(eq + 1)};
 }
 
+namespace {
+struct KeyNames {
+  std::set<std::string> keys;
+  template <class T, class... A>
+  void operator()(const std::string& k, T&, A&&...) { keys.insert(k); }
+  template <class S>
+  void list(const std::string& k, std::vector<S>&) { keys.insert(k); }
+};
+
+// True when a file's top level holds scenario keys only (configs/scenarios/*.yaml: name, tests,
+// risers, ...; `base:` then names a scenario). No experiment key is a scenario key, so such a
+// file would otherwise fail on its first key.
+bool scenario_document(const std::string& text, const std::string& source) {
+  if (blank(text)) return false;
+  const YAML::Node root = load_yaml(text, source);
+  if (!root.IsMap() || root.size() == 0) return false;
+  KeyNames names;
+  Scenario s;
+  scenario_fields(names, s);
+  bool any = false;
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    if (!it->first.IsScalar()) return false;
+    const std::string k = it->first.Scalar();
+    if (k == "base") continue;
+    if (!names.keys.count(k)) return false;
+    any = true;
+  }
+  return any;
+}
+}  // namespace
+
 ResolvedConfig resolve_config(const std::string& config, const std::vector<ConfigOverride>& overrides) {
   Tree t = start_tree();
   ResolvedConfig r;
@@ -1180,9 +1237,18 @@ ResolvedConfig resolve_config(const std::string& config, const std::vector<Confi
     if (!std::filesystem::exists(p, ec)) throw ConfigError(config + ": config file not found" + moved_hint(p));
     r.source = config;
     const std::string text = read_file(config, "config file");
-    std::vector<std::filesystem::path> stack{std::filesystem::weakly_canonical(p, ec)};
     const std::string dir = p.parent_path().string();
-    compose_text(t, text, Where{config, config, dir.empty() ? "." : dir, true}, stack);
+    if (scenario_document(text, config)) {
+      // A scenario file given as the config: the experiment `scenario: FILE`, all else default.
+      const Where w{"", "", ".", true};
+      erase_below(t.origins, "scenario");
+      t.origins["scenario"] = Origin{config, config, YAML::Mark::null_mark(), ++t.seq};
+      t.root["scenario"] = YAML::Node(YAML::NodeType::Map);
+      expand_scenario(t, t.root["scenario"], YAML::Node(config), w, 0);
+    } else {
+      std::vector<std::filesystem::path> stack{std::filesystem::weakly_canonical(p, ec)};
+      compose_text(t, text, Where{config, config, dir.empty() ? "." : dir, true}, stack);
+    }
   }
   for (const ConfigOverride& o : overrides) apply_override(t, o);
   r.cfg = resolve_tree(t, r.source, false);

@@ -1,0 +1,78 @@
+// What a newcomer types (issue 29): a key written twice is refused with both places, and a
+// scenario file given where an experiment is expected runs as `scenario: FILE`.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "config/config.hpp"
+
+namespace fs = std::filesystem;
+using namespace huauv;
+
+namespace {
+
+fs::path dir() {
+  const auto d = fs::temp_directory_path() / ("huauv_user_input_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+std::string error_of(const std::string& path) {
+  try {
+    resolve_config(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(DuplicateKeys, AreRefusedWithTheFileAndLineOfBoth) {
+  const auto d = dir();
+  const std::string f = (d / "dup.yaml").string();
+  write(f, "method: sac\nagent: {tau: 0.005, tau: 0.01}\n");
+  EXPECT_EQ(error_of(f), f + ":2:21: agent.tau: duplicate key, already given at " + f +
+                             ":2:9 (YAML keys must be unique; remove one)");
+  // Block style, a top-level key, and a key in a list item.
+  write(f, "method: sac\nseed: 1\nagent:\n  gamma: 0.9\nseed: 2\n");
+  EXPECT_EQ(error_of(f), f + ":5:1: seed: duplicate key, already given at " + f + ":2:1 (YAML keys must be unique; remove one)");
+  write(f, "scenario: {base: env1, risers: [{x: 1, y: 1, x: 2}]}\n");
+  EXPECT_NE(error_of(f).find("scenario.risers[0].x: duplicate key"), std::string::npos) << error_of(f);
+  // In a base file, the base file is named; in a scenario file too.
+  write(d / "base.yaml", "method: ddpg\ntrain: {episodes: 3}\ntrain: {episodes: 4}\n");
+  write(f, "base: base.yaml\n");
+  EXPECT_NE(error_of(f).find((d / "base.yaml").string() + ":3:1: train: duplicate key, already given at " +
+                             (d / "base.yaml").string() + ":2:1"),
+            std::string::npos)
+      << error_of(f);
+  write(d / "scen.yaml", "base: env1\nname: a\nname: b\n");
+  write(f, "scenario: scen.yaml\n");
+  EXPECT_NE(error_of(f).find("name: duplicate key"), std::string::npos) << error_of(f);
+  // The same key in two different mappings is no duplicate.
+  write(f, "agent: {tau: 0.005}\ntask: {max_steps: 5}\nmethod: sac\n");
+  EXPECT_EQ(error_of(f), "");
+}
+
+TEST(ScenarioFileAsConfig, RunsAsThatScenarioWithEveryOtherKeyAtItsDefault) {
+  const std::string env2 = std::string(HUAUV_SOURCE_DIR) + "/configs/scenarios/env2.yaml";
+  const ResolvedConfig r = resolve_config(env2);
+  EXPECT_EQ(r.cfg.scenario.name, "env2");
+  EXPECT_EQ(r.cfg.scenario.risers.size(), 4u);
+  EXPECT_EQ(r.cfg.method, Method::lee);
+  // The same as the experiment that names it.
+  const auto d = dir();
+  write(d / "exp.yaml", "scenario: " + env2 + "\n");
+  EXPECT_EQ(dump_config(r.cfg), dump_config(resolve_config((d / "exp.yaml").string()).cfg));
+  EXPECT_EQ(dump_config(resolve_config(std::string(HUAUV_SOURCE_DIR) + "/configs/scenarios/env1.yaml").cfg),
+            dump_config(parse_config("scenario: env1\n", "<s>", ".")));
+  // A file mixing scenario and experiment keys is an experiment, and its scenario key unknown.
+  write(d / "mixed.yaml", "method: lee\nrisers: []\n");
+  EXPECT_NE(error_of((d / "mixed.yaml").string()).find("risers"), std::string::npos);
+  // A bad key in the scenario file is named there.
+  write(d / "bad.yaml", "base: env1\nrisers: [{x: 1, y: 1, radius: -1, z_min: 0, z_max: 1}]\n");
+  EXPECT_NE(error_of((d / "bad.yaml").string()).find("radius"), std::string::npos) << error_of((d / "bad.yaml").string());
+}
