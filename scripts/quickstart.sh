@@ -7,7 +7,7 @@
 #      water -> air 0/20 for seed 0 (seed 1: 0/20 and 10/20; seed 2: 0/20 and 20/20 at episode
 #      100): after 100 episodes an agent has learned one of the two routes, which one depends on
 #      the seed; the full 1000-episode training learns both (docs/findings.md).
-# Outputs go to out/quickstart/. QUICKSTART_SEED=N picks another training seed.
+# Outputs go to out/quickstart/, and out/quickstart/replay.html replays the Lee and DDPG flights. QUICKSTART_SEED=N picks another training seed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install_deps.sh
@@ -23,4 +23,7 @@ for t in air_water water_air; do
   build/apps/huauv eval "$CFG" --test "$t" --checkpoint "$OUT/ddpg_train/checkpoint.bin" --trials 20 --seed 1000 \
     --out "$OUT/ddpg_eval_$t.h5"
 done
-echo "quickstart: results in $OUT (see docs/hdf5_schema.md; scripts/read_h5_example.py prints them)"
+# The flights to look at: one page, opened from file:// in a browser (docs/viewer.md).
+build/apps/huauv view "$OUT/lee_default.h5" "$OUT/ddpg_eval_air_water.h5" "$OUT/ddpg_eval_water_air.h5" \
+  --out "$OUT/replay.html"
+echo "quickstart: results in $OUT (see docs/hdf5_schema.md; scripts/read_h5_example.py prints them; open $OUT/replay.html)"
