@@ -132,8 +132,9 @@ TEST(CliEval, BadInputExitsTwoWithFileKeyAndLine) {
 TEST(CliEval, FailedRunLeavesAnExistingFileUntouched) {
   const auto out = tmp("keep.h5");
   { std::ofstream(out) << "precious"; }
-  // An output directory that does not exist: runtime failure (1) before anything is written.
-  CmdResult r = run("eval " + cfg("lee_env1_water_air.yaml") + " --trials 1 --out " + (tmp("no_such_dir") / "x.h5").string());
+  // An output directory that cannot be made (a file is in the way; a missing one is created):
+  // runtime failure (1) before anything is written.
+  CmdResult r = run("eval " + cfg("lee_env1_water_air.yaml") + " --trials 1 --out " + (out / "x.h5").string());
   EXPECT_EQ(r.rc, 1) << r.out;
   r = run("eval " + cfg("lee_env1_water_air.yaml") + " --trials 1 --out " + out.string() + " --target 9,9,9");
   EXPECT_EQ(r.rc, 2);

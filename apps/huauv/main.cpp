@@ -9,6 +9,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -53,6 +54,23 @@ huauv::LoadedConfig load(const std::string& path, const std::vector<huauv::Confi
   return {std::move(r.cfg), r.source};
 }
 
+// HUAUV_DOCS_EPISODES=N (the docs test, tests/docs/run_docs.py; docs/usage.md): train at most N
+// episodes, whatever the config or --episodes say, so that the documented trainings run in
+// seconds. The cap is a train.episodes override like --episodes (the stored config says what
+// ran), and a note on stderr says it was applied.
+void docs_episodes(const std::string& config, Overrides& ov) {
+  const char* env = std::getenv("HUAUV_DOCS_EPISODES");
+  if (!env || !*env) return;
+  const std::string v = env;
+  if (v.find_first_not_of("0123456789") != std::string::npos || v.size() > 7 || std::stoi(v) < 1)
+    throw huauv::UsageError("HUAUV_DOCS_EPISODES=" + v + ": expected a positive whole number of episodes");
+  const int cap = std::stoi(v);
+  const int asked = huauv::resolve_config(config, ov.list).cfg.train.episodes;
+  if (asked <= cap) return;
+  std::cerr << "huauv: HUAUV_DOCS_EPISODES=" << cap << ": training " << cap << " episodes instead of " << asked << "\n";
+  ov.list.push_back({"HUAUV_DOCS_EPISODES=" + v, "train.episodes", v});
+}
+
 double parse_seconds(const std::string& s) {
   double x = 0;
   std::size_t pos = 0;
@@ -92,7 +110,9 @@ int main(int argc, char** argv) {
                    "experiment YAML (or the embedded 'default' or 'quick'); with --policy, default the policy's own");
   eval->add_option("--trials", eval_trials, "number of trials (eval.trials, default 100)");
   eval->add_option("--seed", eval_seed, "trial i uses seed S+i (seed, default 0)");
-  eval->add_option("--out", eval_out, "HDF5 output file (default: eval.h5)");
+  eval->add_option("--out", eval_out,
+                   "HDF5 output file, its folders created; overwritten if it exists (default: eval.h5, or grid.h5 "
+                   "with --grid; a default never overwrites: if the file exists, eval-2.h5, eval-3.h5, ...)");
   eval->add_option("--test", eval_test, "fly the scenario's named test (scenario.test), e.g. air_water or water_air");
   eval->add_option("--start", eval_start, "start X,Y,Z (scenario.start)");
   eval->add_option("--target", eval_target, "target X,Y,Z (scenario.target)");
@@ -116,7 +136,7 @@ int main(int argc, char** argv) {
   train->add_option("CONFIG", train_config, "experiment YAML (or the embedded 'default' or 'quick')")->required();
   train->add_option("--episodes", train_episodes, "episodes (train.episodes)");
   train->add_option("--seed", train_seed, "seed (seed, default 0)");
-  train->add_option("--out", train_out, "output directory");
+  train->add_option("--out", train_out, "output directory, created if missing (default: run)");
   train->add_flag("--resume", train_resume, "continue from the last checkpoint in --out");
   train->add_option("--keep-checkpoints-every", train_keep_every,
                     "also keep OUT/checkpoints/epNNNNN.bin every N episodes, 0 = none "
@@ -159,9 +179,9 @@ int main(int argc, char** argv) {
   std::string bench_config = "default";
   bool bench_json = false;
   std::string bench_seconds = "1";
-  bench->add_option("CONFIG", bench_config, "experiment YAML whose networks and batch are used");
+  bench->add_option("CONFIG", bench_config, "experiment YAML whose networks and batch are used (default: default)");
   bench->add_flag("--json", bench_json, "print JSON");
-  bench->add_option("--seconds", bench_seconds, "time per measurement, in (0, 3600]");
+  bench->add_option("--seconds", bench_seconds, "time per measurement, in (0, 3600] (default: 1)");
   bench->add_option("--set", sets, set_help)->allow_extra_args(false);
   std::optional<std::string> bench_threads;
   bench->add_option("--threads", bench_threads, "threads of the updates and the GEMM (compute.threads, default 1)");
@@ -215,7 +235,7 @@ int main(int argc, char** argv) {
       huauv::EvalCommand cmd;
       cmd.trials = c.cfg.eval.trials;
       cmd.seed = c.cfg.seed;
-      cmd.out = eval_out.empty() ? (grid ? "grid.h5" : "eval.h5") : eval_out;
+      cmd.out = eval_out.empty() ? huauv::unused_output_path(grid ? "grid.h5" : "eval.h5") : eval_out;
       if (grid) cmd.grid = eval_grid.value_or("");
       cmd.trials_given = eval_trials.has_value();
       cmd.checkpoint = eval_ckpt;
@@ -230,6 +250,7 @@ int main(int argc, char** argv) {
       ov.option("--keep-checkpoints-every", train_keep_every, "train.keep_checkpoints_every");
       ov.option("--threads", train_threads, "compute.threads");
       ov.option("--fill-cores", train_fill, "compute.fill_cores");
+      docs_episodes(train_config, ov);
       const auto c = load(train_config, ov.list);
       huauv::TrainCommand cmd;
       cmd.episodes = c.cfg.train.episodes;

@@ -32,6 +32,25 @@ std::string hms(double s) {
 
 }  // namespace
 
+void create_output_parent(const std::string& file) {
+  const std::filesystem::path dir = std::filesystem::path(file).parent_path();
+  if (dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create directory " + dir.string() + " for " + file + ": " + ec.message());
+}
+
+std::string unused_output_path(const std::string& name) {
+  const std::filesystem::path p(name);
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec)) return name;
+  const std::string stem = (p.parent_path() / p.stem()).string(), ext = p.extension().string();
+  for (int i = 2;; ++i) {
+    const std::string c = stem + "-" + std::to_string(i) + ext;
+    if (!std::filesystem::exists(c, ec)) return c;
+  }
+}
+
 int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::atomic<bool>& stop, std::ostream& out) {
   // The config is resolved and validated, start and target included (LoadedConfig); the trial
   // seed is recorded as the config's seed.
@@ -94,6 +113,7 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
   opt.out = cmd.out;
   opt.checkpoint = shipped ? cmd.policy : cmd.checkpoint;
   opt.record_trajectories = cmd.record_trajectories;
+  create_output_parent(cmd.out);
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t steps = 0;
   const EvalSummary s =

@@ -45,6 +45,13 @@ struct TrainCommand {
   bool resume = false;
 };
 
+// Creates the missing folders above an output file (`eval --out runs/eval/x.h5`), as train does
+// for its --out; throws std::runtime_error naming the folder when it cannot.
+void create_output_parent(const std::string& file);
+// `name` if no file of that name exists, else the first free NAME-2.EXT, NAME-3.EXT, ...: the
+// default output of `eval` (eval.h5, grid.h5), so that a default never overwrites a result.
+std::string unused_output_path(const std::string& name);
+
 int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::atomic<bool>& stop, std::ostream& out);
 // The --grid part of run_eval_command, with the policy and its hooks built (commands_grid.cpp).
 int run_grid_command(const ExperimentConfig& cfg, const EvalCommand& cmd, EvalOptions opt, const Policy& policy,

@@ -16,6 +16,7 @@ int run_grid_command(const ExperimentConfig& cfg, const EvalCommand& cmd, EvalOp
   if (grid.riser_sides_dropped)
     spdlog::warn("{} riser-side cells left out: they would lie within the clearance of a wall or another riser",
                  grid.riser_sides_dropped);
+  create_output_parent(opt.out);
   const GridSummary s = run_grid(cfg, dump_config(cfg), grid, opt, policy, stop);
   out << s.lines();
   spdlog::info("wrote {}", opt.out);

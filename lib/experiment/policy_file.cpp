@@ -253,9 +253,8 @@ PolicyFile policy_from_checkpoint(const std::string& checkpoint, const std::stri
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
   TrainLoopState loop;
   const CheckpointHeader h = load_checkpoint(checkpoint, *agent, loop);
-  if (!resume_config_matches(h.config_identity, cfg))
-    throw ConfigError(config_path + ": not the config " + checkpoint +
-                      " was trained with (the resolved configs differ in more than train.episodes)");
+  if (const std::string d = resume_config_difference(h.config_identity, cfg); !d.empty())
+    throw ConfigError(config_path + ": not the config " + checkpoint + " was trained with (" + d + ")");
   PolicyProvenance prov;
   prov.train_seed = cfg.seed;
   prov.episodes = loop.episode;

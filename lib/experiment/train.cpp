@@ -9,6 +9,7 @@
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/checkpoint.hpp"
+#include "experiment/config_diff.hpp"
 #include "experiment/her.hpp"
 #include "experiment/train_run.hpp"
 #include "io/h5_output.hpp"
@@ -53,6 +54,22 @@ bool resume_config_matches(const std::string& stored, const ExperimentConfig& cf
   } catch (const std::exception&) {
     return false;  // a key this binary does not know (a newer binary wrote it), or a bad value
   }
+}
+
+std::string resume_config_difference(const std::string& stored, const ExperimentConfig& cfg) {
+  if (resume_config_matches(stored, cfg)) return "";
+  // The stored identity as this binary reads it (its defaults fill keys an older binary lacked).
+  std::string text = stored, theirs = stored;
+  const std::string zero = "\ntrain:\n  episodes: 0\n";
+  if (const auto at = text.find(zero); at != std::string::npos) {
+    text.replace(at, zero.size(), "\ntrain:\n  episodes: 1\n");
+    try {
+      theirs = config_identity(parse_stored_config(text, "checkpoint config"));
+    } catch (const std::exception&) {
+    }
+  }
+  const std::string d = config_difference(theirs, config_identity(cfg), "the checkpoint", "this run");
+  return d.empty() ? "the stored config does not read back here" : d;
 }
 
 namespace {
@@ -220,10 +237,10 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     if (!fs::exists(paths.checkpoint))
       throw std::runtime_error("--resume: no checkpoint at " + paths.checkpoint + " (start without --resume)");
     const CheckpointHeader h = load_checkpoint(paths.checkpoint, *agent, loop);
-    if (!resume_config_matches(h.config_identity, cfg))
-      throw std::runtime_error("--resume: " + paths.checkpoint +
-                               " was written with a different config or seed; refusing to mix runs "
-                               "(only train.episodes / --episodes may change)");
+    if (const std::string d = resume_config_difference(h.config_identity, cfg); !d.empty())
+      throw std::runtime_error("--resume: " + paths.checkpoint + " was written with a different config or seed (" + d +
+                               "); refusing to mix runs (only train.episodes, train.keep_checkpoints_every and "
+                               "compute.threads may change)");
     // A finished run with an intact log is left exactly as it is (files, and the record of
     // the binary that trained it), so rerunning a batch script is a no-op.
     if (loop.episode >= opt.episodes && finished_log_intact(paths.h5, loop.episode)) {

@@ -46,6 +46,8 @@ struct TrainResult {
 // match when everything but train.episodes is equal. An identity written by an older binary,
 // which lacks keys added since, matches when those keys are at their defaults here.
 bool resume_config_matches(const std::string& stored, const ExperimentConfig& cfg);
+// "" when they match, else the differing keys with both values (experiment/config_diff.hpp).
+std::string resume_config_difference(const std::string& stored, const ExperimentConfig& cfg);
 
 TrainResult run_training(const ExperimentConfig& cfg, const TrainOptions& opt, const std::atomic<bool>& stop,
                          const std::function<void(const TrainProgress&)>& progress = {});
