@@ -14,6 +14,11 @@ For each run it writes models/NAME.policy and, per test, evaluates
 must give identical /eval datasets, else the script stops (the run is not that CONFIG's
 experiment). The manifest keeps the rows of other policies; a policy's rows are replaced.
 
+A run that has not trained the episodes of CONFIG (train.episodes, as `huauv config show` resolves
+it) and of its own config.yaml is refused with exit 2 before anything is written: its manifest
+row would stand for CONFIG's experiment. --allow-unfinished ships it anyway (the manifest's
+`episodes` column then says how far it got).
+
 Example (the headline agents of the `results` preset):
   scripts/ship_models.py RUNS/train/ddpg_env1_s2 RUNS/train/ddpg_env2_s3
 """
@@ -22,6 +27,7 @@ import csv
 import hashlib
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -52,6 +58,15 @@ def eval_file(binary, args, out):
     return h5py.File(out, "r"), float(secs.group(1)) if secs else float("nan")
 
 
+def configured_episodes(binary, config):
+    """train.episodes of CONFIG as `huauv config show` resolves it."""
+    text = run([binary, "config", "show", config])
+    m = re.search(r"^train:\n(?:  .*\n)*?  episodes: (\d+)$", text, re.M)
+    if not m:
+        sys.exit(f"ship_models: cannot read train.episodes from `huauv config show {config}`")
+    return int(m.group(1))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="RUN_DIR[=CONFIG]")
@@ -59,11 +74,15 @@ def main():
     ap.add_argument("--models", default=os.path.join(ROOT, "models"))
     ap.add_argument("--trials", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1000)
+    ap.add_argument("--allow-unfinished", action="store_true",
+                    help="ship runs that trained fewer episodes than their CONFIG (or config.yaml) asks")
     a = ap.parse_args()
     os.makedirs(a.models, exist_ok=True)
     manifest = os.path.join(a.models, "manifest.csv")
     rows = list(csv.DictReader(open(manifest))) if os.path.exists(manifest) else []
     tmp = tempfile.mkdtemp(prefix="ship_models_")
+    # First every run is exported into tmp and checked, so that a refusal writes nothing.
+    ready, unfinished = [], []
     for spec in a.runs:
         run_dir, _, config = spec.partition("=")
         name = os.path.basename(os.path.normpath(run_dir))
@@ -73,12 +92,27 @@ def main():
                 sys.exit(f"ship_models: {run_dir}: name is not METHOD_envN_sSEED; give RUN_DIR=CONFIG")
             config = os.path.join(ROOT, f"configs/experiments/table2/{m.group(1)}_env{m.group(2)}.yaml")
         policy = os.path.join(a.models, name + ".policy")
+        exported = os.path.join(tmp, name + ".policy")
         info = run([a.bin, "export-policy",
-                    os.path.join(run_dir, "checkpoint.bin"), "--out", policy])
-        p = re.search(r"\): (\w+) actor .*; trained (\d+) episodes, seed (\d+), huauv .*commit (\w+)\)", info)
+                    os.path.join(run_dir, "checkpoint.bin"), "--out", exported])
+        p = re.search(r"\): (\w+) actor .*; trained (\d+) episodes, seed (\d+), huauv .*commit ([\w-]+)\)", info)
         if not p:
             sys.exit(f"ship_models: cannot read the export summary: {info}")
         method, episodes, train_seed, commit = p.groups()
+        wanted = {config: configured_episodes(a.bin, config)}
+        own_config = os.path.join(run_dir, "config.yaml")
+        if os.path.exists(own_config):
+            wanted[own_config] = configured_episodes(a.bin, own_config)
+        short = [f"{c} asks for {n}" for c, n in wanted.items() if int(episodes) < n]
+        if short and not a.allow_unfinished:
+            unfinished.append(f"ship_models: {run_dir}: trained {episodes} episodes, but {' and '.join(short)}: an "
+                              "unfinished run; finish it with `huauv train ... --resume`, or pass --allow-unfinished")
+        ready.append((name, config, policy, exported, method, episodes, train_seed, commit))
+    if unfinished:
+        print("\n".join(unfinished), file=sys.stderr)
+        sys.exit(2)
+    for name, config, policy, exported, method, episodes, train_seed, commit in ready:
+        shutil.copyfile(exported, policy)
         data = open(policy, "rb").read()
         rows = [r for r in rows if r["policy"] != os.path.relpath(policy, ROOT)]
         for test in TESTS:

@@ -115,6 +115,12 @@ add_test(NAME table2_from_models
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/table2_from_models_check.py ${CMAKE_BINARY_DIR}/table2_from_models $<TARGET_FILE:huauv>)
 set_tests_properties(table2_from_models PROPERTIES TIMEOUT 60)
 
+# scripts/ship_models.py refuses a run that did not train its config's episodes (exit 2, nothing
+# written) unless --allow-unfinished, and ships finished runs. About 4 s.
+add_test(NAME ship_models_unfinished
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ship_models_check.py ${CMAKE_BINARY_DIR}/ship_models_check $<TARGET_FILE:huauv>)
+set_tests_properties(ship_models_unfinished PROPERTIES TIMEOUT 120)
+
 # `huauv report` on per-seed CSV fixtures: its statistics against values worked by hand and
 # against scipy.stats, the verdicts, refusals (exit 2) and the per-seed figures.
 add_test(NAME report_scipy

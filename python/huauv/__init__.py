@@ -8,10 +8,11 @@ import math
 import numpy as np
 
 from . import _core
-from ._core import ACT_DIM, OBS_DIM, ConfigError, evaluate as _evaluate
+from ._core import ACT_DIM, OBS_DIM, ConfigError, __version__, evaluate as _evaluate, version
+from . import rl  # huauv.rl.Agent after a plain `import huauv`
 
 __all__ = ["Box", "ConfigError", "NavEnv", "VecNavEnv", "evaluate", "observation_space", "action_space",
-           "OUTCOMES", "COLLISION_CAUSES"]
+           "OUTCOMES", "COLLISION_CAUSES", "rl", "__version__", "version"]
 
 # Codes of info["outcome"] / info["collision_cause"] in VecNavEnv (NavEnv gives the names).
 OUTCOMES = {-1: "running", 0: "arrived", 1: "collision", 2: "timeout"}

@@ -9,6 +9,7 @@
 #include "binding.hpp"
 #include "config/config.hpp"
 #include "experiment/eval.hpp"
+#include "experiment/version.hpp"
 
 namespace huauv::py_binding {
 
@@ -254,6 +255,9 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<ConfigError>(m, "ConfigError", PyExc_ValueError);
   m.attr("OBS_DIM") = kObsDim;
   m.attr("ACT_DIM") = kActDim;
+  // huauv.__version__ "0.1.0", huauv.version "0.1.0 (commit ...)" as `huauv --version` prints it.
+  m.attr("version") = version_string();
+  m.attr("__version__") = version_string().substr(0, version_string().find(' '));
 
   py::class_<PyNavEnv>(m, "NavEnv", py::dynamic_attr())
       .def(py::init<const py::object&, std::optional<std::uint64_t>, const std::string&>(), py::arg("config"),
