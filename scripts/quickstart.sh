@@ -8,10 +8,20 @@
 #      100): after 100 episodes an agent has learned one of the two routes, which one depends on
 #      the seed; the full 1000-episode training learns both (docs/findings.md).
 # Outputs go to out/quickstart/, and out/quickstart/replay.html replays the Lee and DDPG flights. QUICKSTART_SEED=N picks another training seed.
+# It also installs the binary (`cmake --install build`), so that a new shell has `huauv` on the
+# PATH: into /usr/local/bin as root, else into ~/.local/bin (on Debian's PATH at the next login
+# once it exists); HUAUV_PREFIX=DIR installs into DIR/bin instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install_deps.sh
 ./scripts/build.sh
+PREFIX="${HUAUV_PREFIX:-$([ "$(id -u)" = 0 ] && echo /usr/local || echo "$HOME/.local")}"
+cmake --install build --prefix "$PREFIX" >/dev/null
+echo "quickstart: installed $PREFIX/bin/huauv ($("$PREFIX/bin/huauv" --version))"
+case ":$PATH:" in
+  *":$PREFIX/bin:"*) ;;
+  *) echo "quickstart: $PREFIX/bin is not on this shell's PATH; add it: export PATH=\"$PREFIX/bin:\$PATH\"" ;;
+esac
 OUT=out/quickstart
 SEED="${QUICKSTART_SEED:-0}"
 CFG=configs/experiments/table2/ddpg_env1.yaml

@@ -10,6 +10,7 @@
 # unfinished trainings resume from their checkpoints (after a SIGKILL of the whole run, add --unlock).
 #
 # Usage: scripts/reproduce_table2.sh [--out DIR] [--seeds K] [--quick] [--preset results|mse|code|paper] [--slurm] [--unlock]
+#   --out     default out/<spec>: out/table2, out/table2_mse, ..., out/table2_quick with --quick
 #   --preset  results (default): configs/sweeps/table2.yaml, the configs behind results/;
 #             mse: table2_mse.yaml, as results with the SAC's MSE critic loss (results/sac_mse/);
 #             code: table2_code.yaml; paper: table2_paper.yaml (the paper's 3x512 networks)
@@ -18,7 +19,7 @@
 #   --seeds K repeats the DRL rows over K training seeds (0..K-1)
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-OUT="$ROOT/out/table2"
+OUT=
 SEEDS=1
 QUICK=0
 PRESET=results
@@ -40,5 +41,6 @@ case "$PRESET" in
   *) echo "--preset must be results, mse, code or paper" >&2; exit 2 ;;
 esac
 [ "$QUICK" = 1 ] && SPEC=table2_quick
+OUT="${OUT:-$ROOT/out/$SPEC}"
 [[ "$SEEDS" =~ ^[1-9][0-9]*$ ]] || { echo "reproduce_table2: --seeds must be a positive count, not $SEEDS" >&2; exit 2; }
 exec "$ROOT/scripts/workflow.sh" "$ROOT/configs/sweeps/$SPEC.yaml" "$OUT" --seeds "$SEEDS" "${MORE[@]}"
