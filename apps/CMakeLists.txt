@@ -4,3 +4,5 @@ target_link_libraries(huauv PRIVATE huauv_experiment CLI11::CLI11)
 # scripts/quickstart.sh installs to /usr/local as root, else to ~/.local).
 include(GNUInstallDirs)
 install(TARGETS huauv RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+target_link_libraries(huauv PRIVATE huauv_view)  # huauv view (lib/view)

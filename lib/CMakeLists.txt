@@ -33,3 +33,24 @@ huauv_module(experiment DEPS huauv_env huauv_rl huauv_io spdlog::spdlog Threads:
 target_compile_definitions(huauv_experiment PRIVATE HUAUV_VERSION="${PROJECT_VERSION}")
 target_include_directories(huauv_experiment PRIVATE ${HUAUV_GENERATED_DIR})  # git_commit.hpp
 add_dependencies(huauv_experiment huauv_git_commit)
+# `huauv view` (docs/viewer.md): the page's script, viewer/ bundled by esbuild at every build
+# (offline: esbuild from viewer/node_modules, which scripts/install_deps.sh fills with npm ci)
+# and compiled in. Without node or node_modules the stub says why and `huauv view` prints it.
+huauv_module(view DEPS huauv_experiment)
+set(HUAUV_VIEWER_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/viewer_bundle.cpp)
+find_program(HUAUV_NODE node)
+if(HUAUV_NODE)
+  add_custom_target(huauv_viewer_bundle ALL
+    COMMAND ${HUAUV_NODE} ${CMAKE_SOURCE_DIR}/viewer/build.mjs --cpp ${HUAUV_VIEWER_BUNDLE}
+    BYPRODUCTS ${HUAUV_VIEWER_BUNDLE}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/viewer
+    COMMENT "viewer page (viewer/build.mjs)")
+  add_dependencies(huauv_view huauv_viewer_bundle)
+else()
+  file(WRITE ${HUAUV_VIEWER_BUNDLE}.new
+       "#include \"view/viewer_bundle.hpp\"\nnamespace huauv::view {\n"
+       "std::string_view viewer_bundle() { return {}; }\n"
+       "const char* viewer_bundle_missing_reason() { return \"no node at build time\"; }\n}\n")
+  file(COPY_FILE ${HUAUV_VIEWER_BUNDLE}.new ${HUAUV_VIEWER_BUNDLE} ONLY_IF_DIFFERENT)
+endif()
+target_sources(huauv_view PRIVATE ${HUAUV_VIEWER_BUNDLE})

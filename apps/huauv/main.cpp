@@ -20,6 +20,7 @@
 #include "experiment/policy_file.hpp"
 #include "experiment/version.hpp"
 #include "rl/serialize.hpp"
+#include "view/view.hpp"
 
 namespace {
 
@@ -198,6 +199,16 @@ int main(int argc, char** argv) {
   report->add_option("--causes", report_cmd.causes,
                      "CSV env,test,method,cause: measured causes of rows whose paper value lies outside our interval");
 
+  // --- view
+  auto* view = app.add_subcommand("view", "Write one self-contained HTML page that replays eval, grid and training "
+                                           "files in 3-D (docs/viewer.md)");
+  huauv::view::ViewCommand view_cmd;
+  view->add_option("FILE", view_cmd.files, "eval, grid or train .h5 files")->required();
+  view->add_option("--out", view_cmd.out, "HTML file to write, its folders created (default: replay.html)");
+  view->add_option("--max-rows", view_cmd.max_rows,
+                   "trajectory rows embedded at most, over all files; beyond it every trial keeps every k-th "
+                   "step (default: 300000)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -262,6 +273,7 @@ int main(int argc, char** argv) {
     }
     if (*export_policy) return huauv::run_export_policy_command(export_ckpt, export_config, export_out, std::cout);
     if (*report) return huauv::run_report_command(report_cmd, std::cout);
+    if (*view) return huauv::view::run_view_command(view_cmd, std::cout);
     if (*bench) {
       const double seconds = parse_seconds(bench_seconds);
       ov.option("--threads", bench_threads, "compute.threads");

@@ -35,6 +35,7 @@ function layout() {
       <label><input type="checkbox" id="overlay" checked> all trials</label>
       <label><input type="checkbox" id="follow"> follow</label>
       <label><input type="checkbox" id="beams" checked> beams</label>
+      <label title="the vehicle is 0.47 m across: drawn 3 times its size unless unchecked"><input type="checkbox" id="big" checked> vehicle ×3</label>
       <select id="direction" style="display:none"></select>
     </div>
     <div id="list"></div>
@@ -191,6 +192,7 @@ function buildVehicle(sc) {
   nose.rotation.z = -Math.PI / 2;
   nose.position.set(0.17, 0, 0);
   v.add(nose);
+  v.scale.setScalar(S.bigVehicle ? 3 : 1);
   g.add(v);
   vehicle = v;
   const beams = clearLayer("beams");
@@ -214,7 +216,7 @@ const S = {
   trial: 0,          // index into the file's trial rows (/eval or the grid pair's /trials)
   step: 0,           // step number in the file (0 = reset state)
   frac: 0,           // fractional step while playing
-  playing: false, speed: 4, filter: "all", overlay: true, follow: false, showBeams: true,
+  playing: false, speed: 4, filter: "all", overlay: true, follow: false, showBeams: true, bigVehicle: true,
   direction: 0, pair: -1, trialRows: [],
 };
 
@@ -245,8 +247,8 @@ function selectFile(i) {
   buildTank(f.scene);
   buildVehicle(f.scene);
   const hw = f.scene.tank_half_width;
-  camera.position.set(1.35 * hw, -2.1 * hw, 1.5 * hw);
-  controls.target.set(0, 0, 0.5);
+  camera.position.set(1.25 * hw, -2.55 * hw, 1.75 * hw);
+  controls.target.set(0, 0, -0.3);
   controls.update();
   if (f.kind === "eval") {
     buildMarkers(f.scene.start, f.scene.target, f.scene);
@@ -464,7 +466,7 @@ function matchingEval(i) {
   const f = S.file, P = f.grid.pairs;
   const s = row(P.start, i), t = row(P.target, i);
   const near = (a, b) => a.every((x, k) => Math.abs(x - b[k]) < 1e-9);
-  return S.data.files.findIndex((e) => e.kind === "eval" && e.trajectory && e.seed === f.seed &&
+  return S.data.files.findIndex((e) => e.kind === "eval" && e.trajectory && e.seed === f.seed && e.method === f.method &&
     near(e.scene.start, s) && near(e.scene.target, t));
 }
 
@@ -564,6 +566,7 @@ function wire() {
   $("overlay").onchange = (e) => { S.overlay = e.target.checked; updatePathVisibility(); };
   $("follow").onchange = (e) => { S.follow = e.target.checked; if (S.follow) { controls.target.copy(vehicle.position); controls.update(); } };
   $("beams").onchange = (e) => { S.showBeams = e.target.checked; setStep(S.step); };
+  $("big").onchange = (e) => { S.bigVehicle = e.target.checked; vehicle.scale.setScalar(S.bigVehicle ? 3 : 1); };
   $("direction").onchange = (e) => {
     const d = S.file.grid.directions.split(",")[Number(e.target.value)];
     S.direction = d === "water_air" ? 1 : 0;
@@ -641,6 +644,7 @@ function state() {
     Object.assign(st, {
       cellsBuilt: S.cellObjs.length, cellsVisible: S.cellObjs.filter((m) => m.visible).length,
       cellsByDirection: byDir, direction: S.direction, pair: S.pair, trialsListed: S.listed,
+      replayFile: S.pair >= 0 ? matchingEval(S.pair) : -1,
     });
   }
   if (f.kind === "train") Object.assign(st, S.curves);
@@ -663,7 +667,8 @@ function expose() {
     setSpeed: (x) => { S.speed = x; },
     setFilter: (name) => { S.filter = name; renderList(); updatePathVisibility(); },
     setDirection: (d) => { S.direction = d; selectPair(-1); },
-    selectPair, setFollow: (on) => { $("follow").checked = on; $("follow").onchange({ target: { checked: on } }); },
+    selectPair, replayPair: () => { const m = matchingEval(S.pair); if (m >= 0) selectFile(m); },
+    setFollow: (on) => { $("follow").checked = on; $("follow").onchange({ target: { checked: on } }); },
     setLayer: (name, on) => { layer(name).visible = on; },
     // camera placement for screenshots: from `eye` looking at `at`
     lookAt: (eye, at) => { camera.position.set(...eye); controls.target.set(...at); controls.update(); },
@@ -679,9 +684,10 @@ function expose() {
 }
 
 function main() {
+  const text = document.getElementById("huauv-data")?.textContent; // before layout() replaces the body
   layout();
   try {
-    const text = document.getElementById("huauv-data").textContent;
+    if (!text) throw new Error("no flight data in this page (no <script id=huauv-data>)");
     S.data = decodeData(text);
     for (const f of S.data.files) {
       if (f.kind === "eval" && f.trajectory) f.runByTrial = new Map(f.trajectory.runs.map(([t, s, n]) => [t, [s, n]]));
