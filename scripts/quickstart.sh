@@ -7,7 +7,8 @@
 #      water -> air 0/20 for seed 0 (seed 1: 0/20 and 10/20; seed 2: 0/20 and 20/20 at episode
 #      100): after 100 episodes an agent has learned one of the two routes, which one depends on
 #      the seed; the full 1000-episode training learns both (docs/findings.md).
-# Outputs go to out/quickstart/, and out/quickstart/replay.html replays the Lee and DDPG flights. QUICKSTART_SEED=N picks another training seed.
+# Outputs go to out/quickstart/; out/quickstart/replay.html replays the Lee and DDPG flights in a
+# browser (docs/viewer.md). QUICKSTART_SEED=N picks another training seed.
 # It also installs the binary (`cmake --install build`), so that a new shell has `huauv` on the
 # PATH: into /usr/local/bin as root, else into ~/.local/bin (on Debian's PATH at the next login
 # once it exists); HUAUV_PREFIX=DIR installs into DIR/bin instead.
