@@ -18,6 +18,7 @@
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
 #include "experiment/policy_file.hpp"
+#include "experiment/select.hpp"
 #include "experiment/version.hpp"
 #include "rl/serialize.hpp"
 #include "view/view.hpp"
@@ -161,6 +162,18 @@ int main(int argc, char** argv) {
   export_policy->add_option("--out", export_out, "policy file to write")->required();
   export_policy->add_option("--config", export_config, "the run's config.yaml (default: the one of the checkpoint's run)");
 
+  // --- select
+  auto* select = app.add_subcommand(
+      "select", "Choose a training's checkpoint on validation pairs: RUN_DIR/selected.bin (docs/navigator.md)");
+  std::string select_run;
+  huauv::ValidationSpec select_spec;
+  select->add_option("RUN_DIR", select_run, "a training's run directory (checkpoints/epNNNNN.bin and checkpoint.bin)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  select->add_option("--pairs", select_spec.pairs_per_direction, "validation pairs per direction (default: 50)")
+      ->check(CLI::Range(1, 100000));
+  select->add_option("--seed", select_spec.seed, "draws the validation pairs, and trial i's seed is SEED + i (default: 777)");
+
   // --- config show
   auto* config = app.add_subcommand("config", "Config utilities");
   config->require_subcommand(1);
@@ -270,6 +283,10 @@ int main(int argc, char** argv) {
       cmd.resume = train_resume;
       const int rc = huauv::run_train_command(c, cmd, g_stop, std::cout);
       return rc;
+    }
+    if (*select) {
+      huauv::run_selection(select_run, select_spec, 1, g_stop, std::cout);
+      return kExitOk;
     }
     if (*export_policy) return huauv::run_export_policy_command(export_ckpt, export_config, export_out, std::cout);
     if (*report) return huauv::run_report_command(report_cmd, std::cout);

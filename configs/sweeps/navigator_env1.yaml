@@ -9,6 +9,8 @@ eval_seed: 1000
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 resources: {fill_cores: 1}
+# The checkpoint each run flies: the best on 50 validation pairs a direction (huauv select).
+select: {pairs: 50, seed: 777}
 experiments:
   - {name: nav_ddpg_env1, experiment: navigator/ddpg_env1.yaml, method: ddpg, env: 1, runtime: 240, cost: 20}
   - {name: nav_sac_env1, experiment: navigator/sac_env1.yaml, method: sac, env: 1, runtime: 240, cost: 55}

@@ -9,6 +9,8 @@ eval_seed: 1000
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 resources: {fill_cores: 1}
+# The checkpoint each run flies: the best on 50 validation pairs a direction (huauv select).
+select: {pairs: 50, seed: 777}
 experiments:
   - {name: nav_ddpg_env2, experiment: navigator/ddpg_env2.yaml, method: ddpg, env: 2, runtime: 480, cost: 30}
   - {name: nav_sac_env2, experiment: navigator/sac_env2.yaml, method: sac, env: 2, runtime: 480, cost: 70}

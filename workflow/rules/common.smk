@@ -18,3 +18,5 @@ def config_file(cid):
 REPORT = ["table2.md", "table2.csv", "table2_seeds.csv", "provenance.md"]
 FIGURES = ["figures/figures.done"] if PLAN["figures"] == "table2" else []
 ALL_TARGETS = REPORT + FIGURES + [f"eval_kept/{k}.h5" for k in KEPT]
+if PLAN["select"]:
+    ALL_TARGETS += [f"train/{r}/selection.yaml" for r in RUNS]

@@ -1,11 +1,15 @@
 # The Table II test protocol: each run's checkpoint on each named test, and each baseline (the
 # LEE rows) on its own. huauv writes eval/<name>.h5.partial and renames it when complete, so a
 # killed eval leaves no output that looks finished.
+# With the spec's select, a run's tests fly the checkpoint chosen on validation pairs
+# (rule select), else the final one.
 def eval_input(w):
     e = EVALS[w.ev]
     d = {"cfg": config_file(e["config"])}
     if e["run"]:
         d["done"] = f"train/{e['run']}/done.json"
+        if PLAN["select"]:
+            d["selection"] = f"train/{e['run']}/selection.yaml"
     return d
 
 
@@ -13,8 +17,21 @@ def eval_args(w):
     e = EVALS[w.ev]
     a = f"--test {e['test']}" if e["test"] else ""
     if e["run"]:
-        a += f" --checkpoint train/{e['run']}/checkpoint.bin"
+        a += f" --checkpoint train/{e['run']}/{'selected' if PLAN['select'] else 'checkpoint'}.bin"
     return a
+
+
+# huauv select (docs/navigator.md): every kept checkpoint and the final one on the spec's
+# validation pairs; writes selection.csv, selected.bin and, last, selection.yaml (the output).
+rule select:
+    input: "train/{run}/done.json"
+    output: "train/{run}/selection.yaml"
+    wildcard_constraints: run=one_of(RUNS)
+    log: "logs/select/{run}.log"
+    threads: 1
+    resources: mem_mb=1000, runtime=60
+    shell:
+        "{BIN:q} select train/{wildcards.run} --pairs {PLAN[select][pairs]} --seed {PLAN[select][seed]} > {log:q} 2>&1"
 
 
 rule eval:

@@ -35,7 +35,7 @@ import yaml
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXPERIMENTS = os.path.join(ROOT, "configs", "experiments")
 SPEC_KEYS = {"seeds", "tests", "trials", "eval_seed", "run_name", "eval_name", "figures", "experiments",
-             "baselines", "grid", "resources", "keep_checkpoints_every", "reuse"}
+             "baselines", "grid", "resources", "keep_checkpoints_every", "reuse", "select"}
 EXP_KEYS = {"name", "experiment", "set", "runtime", "mem_mb", "threads", "fill_cores", "cost"}  # plus free name fields (method, env)
 BASELINE_KEYS = {"experiment", "eval_name", "set", "tests"}
 DEFAULT_RUNTIME_MIN = 60
@@ -115,6 +115,21 @@ def fmt(template, fields, where):
     return s
 
 
+def parse_select(sel, where):
+    """select: {pairs: N, seed: S} (docs/navigator.md): each run's checkpoint is chosen on N validation
+    pairs a direction with `huauv select`, and its tests fly train/<run>/selected.bin; left out, the
+    final checkpoint.bin."""
+    if sel is None:
+        return None
+    if not isinstance(sel, dict) or set(sel) - {"pairs", "seed"}:
+        raise SpecError(f"{where}: select takes pairs (per direction) and seed, e.g. select: {{pairs: 50, seed: 777}}")
+    out = {"pairs": sel.get("pairs", 50), "seed": sel.get("seed", 777)}
+    for k, v in out.items():
+        if isinstance(v, bool) or not isinstance(v, int) or v < (1 if k == "pairs" else 0):
+            raise SpecError(f"{where}: select: {k} must be a {'positive' if k == 'pairs' else 'non-negative'} integer, not {v!r}")
+    return out
+
+
 def load_spec(path):
     try:
         with open(path) as f:
@@ -177,7 +192,8 @@ def expand(spec_path, bin_, seeds=None):
     run_tpl = spec.get("run_name", "{name}{overrides}_s{seed}")
     eval_tpl = spec.get("eval_name", "{run}_{test}")
     points = grid_points(spec.get("grid"), where)
-    plan = {"spec": os.path.abspath(spec_path), "configs": {}, "runs": {}, "evals": {}, "kept": {},
+    select = parse_select(spec.get("select"), where)
+    plan = {"spec": os.path.abspath(spec_path), "configs": {}, "runs": {}, "evals": {}, "kept": {}, "select": select,
             "figures": spec.get("figures"), "trials": trials, "eval_seed": eval_seed, "tests": tests,
             "reuse": []}
     if plan["figures"] not in (None, "table2"):
