@@ -14,6 +14,11 @@ For each run it writes models/NAME.policy and, per test, evaluates
 must give identical /eval datasets, else the script stops (the run is not that CONFIG's
 experiment). The manifest keeps the rows of other policies; a policy's rows are replaced.
 
+A run with a checkpoint chosen on validation pairs (`huauv select`: RUN_DIR/selection.yaml) ships
+that one, RUN_DIR/selected.bin; the manifest's `selected` and `validation_score` columns give the
+chosen checkpoint and its score (empty for a run shipped from its final checkpoint), and whether
+the run finished is read from its final checkpoint.
+
 A run that has not trained the episodes of CONFIG (train.episodes, as `huauv config show` resolves
 it) and of its own config.yaml is refused with exit 2 before anything is written: its manifest
 row would stand for CONFIG's experiment. --allow-unfinished ships it anyway (the manifest's
@@ -41,7 +46,7 @@ from table2_from_models import scores  # noqa: E402  (the manifest's score colum
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIELDS = ["policy", "method", "env", "config", "train_seed", "episodes", "commit", "bytes", "sha256", "test",
           "trials", "seed", "success_pct", "t_air_mean", "t_air_std", "t_under_mean", "t_under_std",
-          "collisions", "timeouts", "eval_seconds"]
+          "collisions", "timeouts", "eval_seconds", "selected", "validation_score"]
 TESTS = ["air_water", "water_air"]
 
 
@@ -56,6 +61,18 @@ def eval_file(binary, args, out):
     log = run([binary, "eval", *args, "--out", out, "--no-trajectories"])
     secs = re.search(r"env steps in ([0-9.]+) s", log)
     return h5py.File(out, "r"), float(secs.group(1)) if secs else float("nan")
+
+
+def read_selection(run_dir):
+    """RUN_DIR/selection.yaml of `huauv select` as {selected, score}, or None."""
+    path = os.path.join(run_dir, "selection.yaml")
+    if not os.path.exists(path):
+        return None
+    text = open(path).read()
+    sel, score = re.search(r"^selected: (\S+)$", text, re.M), re.search(r"^score: (\S+)$", text, re.M)
+    if not sel or not score or not os.path.exists(os.path.join(run_dir, "selected.bin")):
+        sys.exit(f"ship_models: {path}: no selected/score, or no selected.bin beside it (rerun huauv select)")
+    return {"selected": sel.group(1), "score": score.group(1)}
 
 
 def configured_episodes(binary, config):
@@ -93,12 +110,18 @@ def main():
             config = os.path.join(ROOT, f"configs/experiments/table2/{m.group(1)}_env{m.group(2)}.yaml")
         policy = os.path.join(a.models, name + ".policy")
         exported = os.path.join(tmp, name + ".policy")
+        summary = r"\): (\w+) actor .*; trained (\d+) episodes, seed (\d+), huauv .*commit ([\w-]+)\)"
         info = run([a.bin, "export-policy",
                     os.path.join(run_dir, "checkpoint.bin"), "--out", exported])
-        p = re.search(r"\): (\w+) actor .*; trained (\d+) episodes, seed (\d+), huauv .*commit ([\w-]+)\)", info)
+        p = re.search(summary, info)
         if not p:
             sys.exit(f"ship_models: cannot read the export summary: {info}")
         method, episodes, train_seed, commit = p.groups()
+        selection = read_selection(run_dir)
+        if selection:  # ship the chosen checkpoint; `episodes` (finished?) stays the final one's
+            info = run([a.bin, "export-policy", os.path.join(run_dir, "selected.bin"), "--out", exported])
+            if not re.search(summary, info):
+                sys.exit(f"ship_models: cannot read the export summary: {info}")
         wanted = {config: configured_episodes(a.bin, config)}
         own_config = os.path.join(run_dir, "config.yaml")
         if os.path.exists(own_config):
@@ -107,11 +130,11 @@ def main():
         if short and not a.allow_unfinished:
             unfinished.append(f"ship_models: {run_dir}: trained {episodes} episodes, but {' and '.join(short)}: an "
                               "unfinished run; finish it with `huauv train ... --resume`, or pass --allow-unfinished")
-        ready.append((name, config, policy, exported, method, episodes, train_seed, commit))
+        ready.append((name, config, policy, exported, method, episodes, train_seed, commit, selection))
     if unfinished:
         print("\n".join(unfinished), file=sys.stderr)
         sys.exit(2)
-    for name, config, policy, exported, method, episodes, train_seed, commit in ready:
+    for name, config, policy, exported, method, episodes, train_seed, commit, selection in ready:
         shutil.copyfile(exported, policy)
         data = open(policy, "rb").read()
         rows = [r for r in rows if r["policy"] != os.path.relpath(policy, ROOT)]
@@ -132,7 +155,9 @@ def main():
                 "success_pct": f"{sc['success_pct']:.2f}",
                 **{k: f"{sc[k]:.4f}" for k in ("t_air_mean", "t_air_std", "t_under_mean", "t_under_std")},
                 "collisions": sc["collisions"], "timeouts": sc["timeouts"],
-                "eval_seconds": f"{secs:.2f}"})
+                "eval_seconds": f"{secs:.2f}",
+                "selected": selection["selected"] if selection else "",
+                "validation_score": selection["score"] if selection else ""})
             print(f"{name} {test}: success {rows[-1]['success_pct']} %  t_air {rows[-1]['t_air_mean']}  "
                   f"t_under {rows[-1]['t_under_mean']}  ({secs:.2f} s)")
     rows.sort(key=lambda r: (r["policy"], TESTS.index(r["test"]) if r["test"] in TESTS else 9))

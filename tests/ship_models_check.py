@@ -61,4 +61,19 @@ assert sorted({r["policy"].split("/")[-1] for r in rows}) == ["ddpg_env1_s0.poli
 models2 = os.path.join(work, "models2")
 sh([*ship, "--models", models2, f"{run3}={cfg2}", f"{run}={cfg}"], rc=2)
 assert not os.listdir(models2), os.listdir(models2)
+# A run with a checkpoint chosen on validation pairs (huauv select) ships selected.bin, and the
+# manifest records the pick and its score; whether it finished is read from checkpoint.bin.
+run4 = os.path.join(work, "runs", "ddpg_env1_s4")
+sh([binary, "train", cfg2, "--seed", "4", "--out", run4, "--keep-checkpoints-every", "1"])
+sh([binary, "select", run4, "--pairs", "2"])
+sel = dict(line.split(": ", 1) for line in open(os.path.join(run4, "selection.yaml")).read().splitlines()
+           if ": " in line and not line.startswith("#"))
+models3 = os.path.join(work, "models3")
+sh([*ship, "--models", models3, f"{run4}={cfg2}"])
+rows = list(csv.DictReader(open(os.path.join(models3, "manifest.csv"))))
+assert [(r["selected"], r["validation_score"]) for r in rows] == [(sel["selected"], sel["score"])] * 2, (rows, sel)
+assert [r["episodes"] for r in rows] == ["2", "2"], rows
+ref = os.path.join(work, "ref.policy")
+sh([binary, "export-policy", os.path.join(run4, "selected.bin"), "--out", ref])
+assert open(ref, "rb").read() == open(os.path.join(models3, "ddpg_env1_s4.policy"), "rb").read(), "not selected.bin's policy"
 print("ship_models_check: ok")
