@@ -121,6 +121,17 @@ add_test(NAME ship_models_unfinished
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ship_models_check.py ${CMAKE_BINARY_DIR}/ship_models_check $<TARGET_FILE:huauv>)
 set_tests_properties(ship_models_unfinished PROPERTIES TIMEOUT 120)
 
+# The docs test (tests/docs/run_docs.py; docs/usage.md, "The docs test"): every fenced sh, bash and
+# python block of README.md, docs/*.md, models/README.md and results/**/README.md runs as written
+# in a clean copy, with this build installed on the PATH and HUAUV_DOCS_EPISODES=3, unless marked
+# <!-- docs-test: skip (reason) -->. About 2 minutes.
+if(HUAUV_PYTHON)
+  add_test(NAME docs_examples
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_docs.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_BINARY_DIR}/docs_examples)
+  set_tests_properties(docs_examples PROPERTIES TIMEOUT 600 COST 500 LABELS docs)
+endif()
+
 # `huauv report` on per-seed CSV fixtures: its statistics against values worked by hand and
 # against scipy.stats, the verdicts, refusals (exit 2) and the per-seed figures.
 add_test(NAME report_scipy
