@@ -10,7 +10,9 @@ must exit 0.
     order from the copy's root, so that a block may use what an earlier block of the same file
     wrote. `build` in the copy is a link to the build under test (build/apps/huauv,
     build/python), and the build is installed with `cmake --install` into a scratch prefix whose
-    bin/ comes first on PATH, so `huauv` is the tested binary, as after scripts/quickstart.sh.
+    bin/ comes first on PATH, so `huauv` is the tested binary, as after scripts/quickstart.sh;
+    first, a new shell with only that bin/ and /usr/bin:/bin on its PATH must run
+    `huauv train config.yaml` (the project card's command).
   - sh and bash blocks run with `bash -e -o pipefail`, python blocks with /usr/bin/python3 and
     PYTHONPATH=build/python (docs/python.md's set-up); MPLBACKEND=Agg.
   - HUAUV_DOCS_EPISODES=N (default 3) is in the environment: `huauv train` then trains at most
@@ -120,6 +122,18 @@ def main():
     if r.returncode != 0 or not os.access(os.path.join(prefix, "bin", "huauv"), os.X_OK):
         print(f"docs test: cmake --install {build} --prefix {prefix} failed:\n{r.stdout}{r.stderr}")
         return 1
+    # What the project's card promises after the install: a new shell (a login PATH with the
+    # prefix's bin/, nothing else of this environment) runs `huauv train config.yaml`.
+    card = os.path.join(work, "card")
+    os.makedirs(card)
+    open(os.path.join(card, "config.yaml"), "w").write("scenario: env1\nmethod: ddpg\n")
+    r = subprocess.run(["env", "-i", f"HOME={card}", f"PATH={os.path.join(prefix, 'bin')}:/usr/bin:/bin",
+                        "HUAUV_DOCS_EPISODES=2", "bash", "-c", "huauv train config.yaml"],
+                       cwd=card, capture_output=True, text=True)
+    if r.returncode != 0 or not os.path.exists(os.path.join(card, "run", "checkpoint.bin")):
+        print(f"docs test: `huauv train config.yaml` in a new shell failed (rc {r.returncode}):\n{r.stdout}{r.stderr}")
+        return 1
+    print("  ok   installed: a new shell runs `huauv train config.yaml`", flush=True)
     env = dict(os.environ)
     env["PATH"] = os.path.join(prefix, "bin") + os.pathsep + env.get("PATH", "")
     env.setdefault("HUAUV_DOCS_EPISODES", "3")
