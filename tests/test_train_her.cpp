@@ -165,9 +165,20 @@ TEST(Her, CollisionStaysTerminalWithItsReward) {
   EXPECT_TRUE(a.arrived);
   EXPECT_FALSE(a.terminal);
   EXPECT_EQ(a.r, static_cast<float>(cfg.task.reward_arrive));
-  // And no relabelled transition of the episode takes the collision position as its goal.
+  // No relabelled transition of the episode takes the collision position as its goal, and the
+  // colliding step, which has no goal after it, still gets k copies (goals from its segment), all
+  // terminal with reward_collide: collisions keep their share of the buffer.
   Rng rng(1);
-  for (const HerTransition& t : her.relabel(rng)) EXPECT_NE(t.goal, her.steps().back().position_after);
+  const std::vector<HerTransition> out = her.relabel(rng);
+  for (const HerTransition& t : out) EXPECT_NE(t.goal, her.steps().back().position_after);
+  ASSERT_EQ(out.size(), her.steps().size() * static_cast<std::size_t>(cfg.agent.her.k));
+  for (std::size_t n = out.size() - cfg.agent.her.k; n < out.size(); ++n) {
+    EXPECT_TRUE(out[n].terminal);
+    EXPECT_EQ(out[n].r, static_cast<float>(cfg.task.reward_collide));
+  }
+  int terminal = 0;
+  for (const HerTransition& t : out) terminal += t.terminal;
+  EXPECT_EQ(terminal, cfg.agent.her.k);
 }
 
 TEST(Her, StrategiesDrawFromTheirSegment) {
@@ -189,10 +200,8 @@ TEST(Her, StrategiesDrawFromTheirSegment) {
     Rng rng(7);
     const std::vector<HerTransition> out = f.her.relabel(rng);
     const std::size_t per_step = strategy == "final" ? 1 : 3;
-    // Every step has a goal in its segment, but for future a final colliding step, which has none
-    // at or after it: per_step copies each, in step order.
-    const std::size_t without = strategy == "future" && steps.back().collision ? 1 : 0;
-    ASSERT_EQ(out.size(), (steps.size() - without) * per_step);
+    // Every step has goals in its segment: per_step copies each, in step order.
+    ASSERT_EQ(out.size(), steps.size() * per_step);
     for (std::size_t n = 0; n < out.size(); ++n) {
       const std::size_t t = n / per_step;
       EXPECT_TRUE(same_bits(out[n].s, f.her.relabel_step(static_cast<int>(t), out[n].goal).s));
@@ -203,7 +212,7 @@ TEST(Her, StrategiesDrawFromTheirSegment) {
         if (steps[i].position_after == out[n].goal) j = static_cast<int>(i);
       ASSERT_GE(j, 0);
       EXPECT_EQ(segment[static_cast<std::size_t>(j)], segment[t]);
-      if (strategy == "future") EXPECT_GE(j, static_cast<int>(t));
+      if (strategy == "future" && !steps[t].collision) EXPECT_GE(j, static_cast<int>(t));
       if (strategy == "final")
         EXPECT_TRUE(j + 1 == static_cast<int>(steps.size()) || steps[static_cast<std::size_t>(j)].arrived);
     }

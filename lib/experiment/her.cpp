@@ -61,7 +61,12 @@ std::vector<HerTransition> HindsightRelabeller::relabel(Rng& rng) const {
       std::size_t first = 0;
       while (first < goals.size() && goals[first] < t) ++first;
       const auto goal_at = [&](int i) { return steps_[static_cast<std::size_t>(i)].position_after; };
-      switch (her_.strategy) {
+      // A colliding step is terminal with reward_collide whatever the goal, and has no goal at or
+      // after it: it takes its goals from the whole segment, so that collisions keep their share
+      // of the buffer (without this, future relabelling stores every step k + 1 times but the
+      // collisions once, and the critic learns that walls cost little).
+      const bool collided = steps_[static_cast<std::size_t>(t)].collision;
+      switch (collided && her_.strategy == HerStrategy::future ? HerStrategy::episode : her_.strategy) {
         case HerStrategy::future:
           if (first == goals.size()) break;
           for (int j = 0; j < her_.k; ++j)
