@@ -150,14 +150,17 @@ set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 600 LABELS s
 
 # huauv view (docs/viewer.md): the page's decoding and geometry under node's test runner, and the
 # pages of real eval, grid and training files in headless Chromium against the files' datasets,
-# with the refusals of bad input (exit 2, no page), and the open time of 100 trials x 500 steps
-# (--big). About 35 s. It also draws the README's screenshot (--screenshot docs/viewer.png).
+# with the refusals of bad input (exit 2, no page); view_browser_big the size and open time of 100
+# trials x 500 steps, and decimation. 58 s and 41 s side by side (ctest -j2) while two trainings
+# held both cores. view_browser also draws the README's screenshot (--screenshot docs/viewer.png).
 if(HUAUV_NODE)
   add_test(NAME view_js_unit COMMAND ${HUAUV_NODE} --test test/ WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/viewer)
   set_tests_properties(view_js_unit PROPERTIES TIMEOUT 60)
   add_test(NAME view_browser
-           COMMAND ${HUAUV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_check.mjs $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/view_browser --big)
-  set_tests_properties(view_browser PROPERTIES TIMEOUT 240 COST 100)
+           COMMAND ${HUAUV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_check.mjs $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/view_browser)
+  add_test(NAME view_browser_big
+           COMMAND ${HUAUV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_check.mjs $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/view_browser_big --big)
+  set_tests_properties(view_browser view_browser_big PROPERTIES TIMEOUT 240 COST 100)
 else()
   message(WARNING "no node: the huauv view tests are not registered (scripts/install_deps.sh installs it)")
 endif()

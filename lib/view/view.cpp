@@ -480,7 +480,10 @@ std::string page_html(const std::string& data_json, const std::string& title) {
 int run_view_command(const ViewCommand& cmd, std::ostream& out) {
   const PageData d = read_page_data(cmd);
   std::string title = "huauv view:";
-  for (const auto& f : d.files) title += " " + fs::path(f.path).filename().string();
+  for (const auto& f : d.files) {
+    title += ' ';  // not " " + name: GCC 12 warns (-Wrestrict) on that
+    title += fs::path(f.path).filename().string();
+  }
   const std::string html = page_html(d.json, title);
   const fs::path parent = fs::path(cmd.out).parent_path();
   std::error_code ec;

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """What tests/viewer/view_check.mjs compares the page against, read with h5py (not huauv's own
 reader): trial and step counts, positions, the target, grid pairs, training episodes.
-Usage: h5_facts.py FILE.h5 [TRIAL:STEP ...]  -> JSON on stdout."""
+Usage: h5_facts.py FILE.h5 [TRIAL:STEP ...]  -> JSON on stdout; STEP may be "mid" or "last" of
+the trial. h5_facts.py --multi '{"FILE.h5": [PICKS], ...}' -> {FILE: facts, ...} in one run."""
 import json
 import sys
 
@@ -9,8 +10,7 @@ import h5py
 import numpy as np
 
 
-def main():
-    path, picks = sys.argv[1], sys.argv[2:]
+def facts(path, picks):
     out = {}
     with h5py.File(path, "r") as f:
         kind = f.attrs["kind"]
@@ -26,13 +26,20 @@ def main():
             if "trajectory" in f:
                 t = f["trajectory"]
                 trial, step, pos = t["trial"][:], t["step"][:], t["position"][:]
+                ranges, time = t["ranges"][:], t["time"][:]
                 out["rows"] = int(trial.shape[0])
-                out["positions"] = {}
+                out["positions"], out["hits"], out["time"] = {}, {}, {}
                 for p in picks:
-                    i, k = (int(x) for x in p.split(":"))
+                    i, k = p.split(":")
+                    i = int(i)
+                    k = {"mid": out["steps"][i] // 2, "last": out["steps"][i]}.get(k) if k in ("mid", "last") else int(k)
+                    p = f"{i}:{k}"
                     r = np.nonzero((trial == i) & (step == k))[0]
                     if len(r) == 1:
                         out["positions"][p] = [float(x) for x in pos[r[0]]]
+                        # beams with a return: below the no-return reading of 20 m
+                        out["hits"][p] = int((ranges[r[0]] < 20).sum())
+                        out["time"][p] = float(time[r[0]])
         elif kind == "grid":
             d = f["pairs"]["direction"][:]
             out["pairs"] = int(d.shape[0])
@@ -53,7 +60,14 @@ def main():
             ep = f["episodes"]
             out["episodes"] = int(ep["episode"].shape[0])
             out["eval_episodes"] = int(ep["eval"][:].sum())
-    json.dump(out, sys.stdout)
+    return out
+
+
+def main():
+    if sys.argv[1] == "--multi":
+        json.dump({f: facts(f, p) for f, p in json.loads(sys.argv[2]).items()}, sys.stdout)
+    else:
+        json.dump(facts(sys.argv[1], sys.argv[2:]), sys.stdout)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 // by huauv, their pages opened in Debian's headless Chromium (WebGL through SwiftShader) with
 // puppeteer-core, and compared with the files' own datasets, read by h5py (h5_facts.py).
 //   node view_check.mjs HUAUV_BIN WORK_DIR [--screenshot PNG] [--big]
-// --big also times a page of 100 trials x 500 steps (docs/viewer.md's figures).
+// --big instead times a page of 100 trials x 500 steps and checks decimation (docs/viewer.md's
+// figures; its own CTest, so that the two run side by side).
 import { spawnSync } from "node:child_process";
 import { mkdirSync, rmSync, writeFileSync, readFileSync, existsSync, statSync, mkdtempSync, copyFileSync, readdirSync } from "node:fs";
 import { dirname, join, resolve } from "node:path";
@@ -11,7 +12,9 @@ import assert from "node:assert/strict";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const root = resolve(here, "../..");
-const puppeteer = (await import(join(root, "viewer/node_modules/puppeteer-core/lib/esm/puppeteer/puppeteer-core.js"))).default;
+const ppPath = join(root, "viewer/node_modules/puppeteer-core/lib/esm/puppeteer/puppeteer-core.js");
+if (!existsSync(ppPath)) { console.error("view_check: no viewer/node_modules/puppeteer-core: run scripts/install_deps.sh (npm ci in viewer/)"); process.exit(1); }
+const puppeteer = (await import(ppPath)).default;
 
 const [binArg, work, ...rest] = process.argv.slice(2);
 const bin = binArg && resolve(binArg);
@@ -32,14 +35,86 @@ function run(args, { expect = 0 } = {}) {
     throw new Error(`huauv ${args.join(" ")}: exit ${r.status}, expected ${expect}\n${r.stdout}\n${r.stderr}`);
   return r;
 }
-function facts(file, picks = []) {
-  const r = spawnSync("/usr/bin/python3", [join(here, "h5_facts.py"), file, ...picks], { encoding: "utf8" });
-  if (r.status !== 0) throw new Error(`h5_facts ${file}: ${r.stderr}`);
-  return JSON.parse(r.stdout);
+// h5py's facts of several files in one python run: {name: [picks]} -> {name: facts}
+function facts(files) {
+  const spec = Object.fromEntries(Object.entries(files).map(([f, p]) => [W(f), p]));
+  const r = spawnSync("/usr/bin/python3", [join(here, "h5_facts.py"), "--multi", JSON.stringify(spec)], { encoding: "utf8" });
+  if (r.status !== 0) throw new Error(`h5_facts: ${r.stderr}`);
+  const out = JSON.parse(r.stdout);
+  return Object.fromEntries(Object.keys(files).map((f) => [f, out[W(f)]]));
 }
 function py(code) {
   const r = spawnSync("/usr/bin/python3", ["-c", code], { encoding: "utf8", cwd: work });
   if (r.status !== 0) throw new Error(`python: ${r.stderr}`);
+}
+
+// ---------------------------------------------------------------- the browser
+function launch() {
+  return puppeteer.launch({
+    executablePath: chromium, headless: true, userDataDir: mkdtempSync(join(work, "chromium-")),
+    args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking",
+           "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-extensions"],
+  });
+}
+// Opens a page and waits for it to be ready; counts its errors and any request off file://.
+function opener(browser) {
+  return async (file) => {
+    const page = await browser.newPage();
+    const errors = [];
+    page.on("pageerror", (e) => errors.push(String(e)));
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    page.on("request", (r) => { if (!r.url().startsWith("file:") && !r.url().startsWith("data:")) errors.push("network request " + r.url()); });
+    await page.setViewport({ width: 1100, height: 640 });
+    const t = Date.now();
+    await page.goto("file://" + resolve(file));
+    await page.waitForFunction(() => window.huauvView && (window.huauvView.ready || window.huauvView.error), { timeout: 60000 });
+    const err = await page.evaluate(() => window.huauvView.error);
+    assert.equal(err, null, `${file}: the page failed: ${err}`);
+    return { page, errors, ms: Date.now() - t, inPage: await page.evaluate(() => window.huauvView.openMs) };
+  };
+}
+const S = (page) => page.evaluate(() => window.huauvView.state());
+
+// ---------------------------------------------------------------- --big: size and speed
+async function bigCheck(open) {
+  // 100 trials that all run to the 500-step limit: Lee at a target it never comes within
+  // an arrival radius of 1 micrometre of, under the wind.
+  run(["eval", "default", "--trials", "100", "--set", "task.arrival_radius=1e-6", "--out", "big.h5"]);
+  const bf = facts({ "big.h5": ["0:6"] })["big.h5"];
+  run(["view", "big.h5", "--out", "big.html"]);
+  const b = await open(W("big.html"));
+  const bs = await S(b.page);
+  assert.equal(bs.trajectoryRows, bf.rows);
+  assert.equal(bf.rows, 100 * 501, "not 100 trials of 500 steps");
+  // "a few seconds" (the issue), with room for SwiftShader on a loaded 2-core machine
+  assert.ok(b.ms < 15000, `the 100 x 500 page took ${b.ms} ms to open`);
+  // decimated: 50 100 rows over --max-rows 10 000 keep every 6th step (ceil(50100 / 10000))
+  // and each trial's last, 84 + 1 rows a trial; step 7 shows step 6
+  run(["view", "big.h5", "--max-rows", "10000", "--out", "dec.html"]);
+  const d6 = bf.positions["0:6"];
+  const dp = await open(W("dec.html"));
+  await dp.page.evaluate(() => window.huauvView.setStep(7));
+  const ds = await S(dp.page);
+  assert.equal(ds.stride, 6);
+  assert.equal(ds.trajectoryRows, 100 * 85);
+  d6.forEach((x, c) => assert.ok(Math.abs(ds.vehicle[c] - x) <= 4.8e-7, `decimated step 7: ${ds.vehicle} vs step 6 ${d6}`));
+  assert.match(await dp.page.$eval("#info", (e) => e.textContent), /Decimated: every 6th step/);
+  log(`big: ${bf.trials} trials, ${bf.rows} rows, ${(statSync(W("big.html")).size / 1e6).toFixed(2)} MB, open in ${b.ms} ms (script ${b.inPage.toFixed(0)} ms)`);
+}
+if (big) {
+  const browser = await launch();
+  let ok = true;
+  try {
+    await bigCheck(opener(browser));
+  } catch (e) {
+    ok = false;
+    console.error(e);
+  } finally {
+    await browser.close();
+  }
+  if (!ok) process.exit(1);
+  log("view_check --big: all passed");
+  process.exit(0);
 }
 
 // ---------------------------------------------------------------- the files
@@ -47,6 +122,7 @@ log("writing files");
 run(["eval", "default", "--trials", "4", "--seed", "0", "--out", "lee.h5"]);
 run(["eval", "--policy", join(root, "models/ddpg_env1_s2.policy"), "--test", "water_air", "--trials", "3", "--seed", "1000", "--out", "ddpg.h5"]);
 run(["eval", "default", "--trials", "3", "--no-trajectories", "--out", "nt.h5"]);
+run(["eval", "default", "--trials", "1", "--set", "medium.waves={amplitude: 0.2, period: 3}", "--out", "waves.h5"]);
 run(["eval", "default", "--grid", "{spacing: 3, trials: 1}", "--out", "grid.h5"]);
 run(["train", "quick", "--episodes", "4", "--set", "train.eval_every=2", "--out", "train_run"]);
 log("files written");
@@ -56,8 +132,8 @@ writeFileSync(W("text.h5"), "not an HDF5 file\n");
 const leeBytes = readFileSync(W("lee.h5"));
 writeFileSync(W("truncated.h5"), leeBytes.subarray(0, Math.floor(leeBytes.length / 2)));
 copyFileSync(W("lee.h5"), W("lacking.h5"));
-py("import h5py\nwith h5py.File('lacking.h5','a') as f: del f['eval/outcome']");
-py("import h5py, numpy\nwith h5py.File('foreign.h5','w') as f: f['x'] = numpy.arange(3)");
+py("import h5py, numpy\nwith h5py.File('lacking.h5','a') as f: del f['eval/outcome']\n" +
+   "with h5py.File('foreign.h5','w') as f: f['x'] = numpy.arange(3)");
 const bad = [
   ["text.h5", /text\.h5: not a readable HDF5 file/],
   ["truncated.h5", /truncated\.h5: not a readable HDF5 file \(not a huauv file, or truncated\)/],
@@ -75,13 +151,7 @@ for (const [f, msg] of bad) {
 log("bad inputs refused (exit 2, no page)");
 
 // ---------------------------------------------------------------- the pages
-const lee = facts(W("lee.h5"), ["0:0", "0:1", "1:7"]);
-const ddpg = facts(W("ddpg.h5"));
-const nt = facts(W("nt.h5"));
-const grid = facts(W("grid.h5"));
-const train = facts(W("train_run/train.h5"));
-const mid = Math.floor(lee.steps[0] / 2), last = lee.steps[0];
-Object.assign(lee.positions, facts(W("lee.h5"), [`0:${mid}`, `0:${last}`]).positions);
+const grid = facts({ "grid.h5": [] })["grid.h5"];
 
 run(["view", "lee.h5", "ddpg.h5", "nt.h5", "--out", "out/replay.html"]);
 // A grid keeps no trajectories: its first pair flown again as an eval, trial i with seed S + i
@@ -89,35 +159,18 @@ run(["view", "lee.h5", "ddpg.h5", "nt.h5", "--out", "out/replay.html"]);
 const p0 = grid.pair0;
 run(["eval", "default", "--start", p0.start.join(","), "--target", p0.target.join(","), "--trials", String(grid.trials_per_pair),
      "--seed", String(grid.seed), "--out", "pair0.h5"]);
-const pair0 = facts(W("pair0.h5"));
+const F = facts({ "lee.h5": ["0:0", "0:1", "1:7", "0:mid", "0:last"], "ddpg.h5": [], "nt.h5": [],
+                  "train_run/train.h5": [], "waves.h5": ["0:10"], "pair0.h5": [] });
+const [lee, ddpg, nt, train, waves, pair0] = ["lee.h5", "ddpg.h5", "nt.h5", "train_run/train.h5", "waves.h5", "pair0.h5"].map((f) => F[f]);
 assert.deepEqual(pair0.outcome, p0.outcome);
 assert.deepEqual(pair0.steps, p0.steps);
 run(["view", "grid.h5", "pair0.h5", "--out", "grid.html"]);
 run(["view", "train_run/train.h5", "--out", "train.html"]);
 
-const browser = await puppeteer.launch({
-  executablePath: chromium, headless: true, userDataDir: mkdtempSync(join(work, "chromium-")),
-  args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-extensions"],
-});
+const browser = await launch();
+const open = opener(browser);
 let failed = false;
 try {
-  const open = async (file) => {
-    const page = await browser.newPage();
-    const errors = [];
-    page.on("pageerror", (e) => errors.push(String(e)));
-    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
-    page.on("request", (r) => { if (!r.url().startsWith("file:") && !r.url().startsWith("data:")) errors.push("network request " + r.url()); });
-    await page.setViewport({ width: 1100, height: 640 });
-    const t = Date.now();
-    await page.goto("file://" + resolve(file));
-    await page.waitForFunction(() => window.huauvView && (window.huauvView.ready || window.huauvView.error), { timeout: 60000 });
-    const err = await page.evaluate(() => window.huauvView.error);
-    assert.equal(err, null, `${file}: the page failed: ${err}`);
-    return { page, errors, ms: Date.now() - t, inPage: await page.evaluate(() => window.huauvView.openMs) };
-  };
-  const S = (page) => page.evaluate(() => window.huauvView.state());
-
   // --- eval: counts, scrubbing, playback, filters
   const { page, errors, ms, inPage } = await open(W("out/replay.html"));
   log(`replay.html (${(statSync(W("out/replay.html")).size / 1e6).toFixed(2)} MB) open in ${ms} ms (script ${inPage.toFixed(0)} ms)`);
@@ -139,6 +192,7 @@ try {
     s = await S(page);
     assert.equal(s.step, k);
     want.forEach((x, c) => assert.ok(Math.abs(s.vehicle[c] - x) <= 4.8e-7, `trial ${i} step ${k}: ${s.vehicle} vs ${want}`));
+    assert.equal(s.beamHits, lee.hits[key], `trial ${i} step ${k}: hit points`);
   }
   await page.evaluate(() => { window.huauvView.selectTrial(0); window.huauvView.setStep(5); window.huauvView.stepBy(1); });
   assert.equal((await S(page)).step, 6);
@@ -215,6 +269,16 @@ try {
   log(`screenshot: target ${px.target.changed}/49 pixels drawn, path ${px.path.changed}/25`);
   assert.deepEqual(errors, []);
 
+  // --- waves: the surface moves with the trial's simulated time
+  run(["view", "waves.h5", "--out", "waves.html"]);
+  const wp = await open(W("waves.html"));
+  await wp.page.evaluate(() => window.huauvView.setStep(10));
+  s = await S(wp.page);
+  assert.equal(s.waves, 0.2);
+  assert.ok(Math.abs(s.surfaceTime - waves.time["0:10"]) < 1e-6, `surface at t ${s.surfaceTime}, step 10 at ${waves.time["0:10"]}`);
+  assert.deepEqual(wp.errors, []);
+  await wp.page.close();
+
   // --- grid: as many cells as the file has pairs; a click selects a cell and lists its trials
   const gp = await open(W("grid.html"));
   s = await S(gp.page);
@@ -247,20 +311,6 @@ try {
   assert.deepEqual(tp.errors, []);
   log(`train page: ${train.episodes} episodes, ${train.eval_episodes} evaluation episodes`);
 
-  if (big) {
-    // 100 trials that all run to the 500-step limit: Lee at a target it never comes within
-    // an arrival radius of 1 micrometre of, under the wind.
-    run(["eval", "default", "--trials", "100", "--set", "task.arrival_radius=1e-6", "--out", "big.h5"]);
-    const bf = facts(W("big.h5"));
-    run(["view", "big.h5", "--out", "big.html"]);
-    const b = await open(W("big.html"));
-    const bs = await S(b.page);
-    assert.equal(bs.trajectoryRows, bf.rows);
-    assert.equal(bf.rows, 100 * 501, "not 100 trials of 500 steps");
-    // "a few seconds" (the issue), with room for SwiftShader on a loaded 2-core machine
-    assert.ok(b.ms < 15000, `the 100 x 500 page took ${b.ms} ms to open`);
-    log(`big: ${bf.trials} trials, ${bf.rows} rows, ${(statSync(W("big.html")).size / 1e6).toFixed(2)} MB, open in ${b.ms} ms (script ${b.inPage.toFixed(0)} ms)`);
-  }
 } catch (e) {
   failed = true;
   console.error(e);

@@ -578,7 +578,7 @@ function wire() {
   $("speed").onchange = (e) => { S.speed = Number(e.target.value); };
   $("slider").oninput = (e) => { pause(); setStep(Number(e.target.value)); };
   window.addEventListener("keydown", (e) => {
-    if (e.target.tagName === "SELECT") return;
+    if (e.target.tagName === "SELECT" || e.target.tagName === "INPUT" || e.target.tagName === "BUTTON") return;
     if (e.key === " ") { e.preventDefault(); S.playing ? pause() : play(); }
     if (e.key === "," || e.key === "ArrowLeft") { pause(); setStep(S.step - 1); }
     if (e.key === "." || e.key === "ArrowRight") { pause(); setStep(S.step + 1); }
@@ -636,6 +636,8 @@ function state() {
       pathsVisible: (S.pathObjs || []).filter((l) => l && l.visible).length,
     });
   }
+  st.waves = water?.waves?.amplitude ?? 0;
+  st.surfaceTime = water?.t ?? null;
   st.vehicle = vehicle ? [vehicle.position.x, vehicle.position.y, vehicle.position.z] : null;
   st.quaternion = vehicle ? [vehicle.quaternion.w, vehicle.quaternion.x, vehicle.quaternion.y, vehicle.quaternion.z] : null;
   if (f.kind === "grid") {
