@@ -154,7 +154,9 @@ set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 600 LABELS s
 # trials x 500 steps, and decimation. 58 s and 41 s side by side (ctest -j2) while two trainings
 # held both cores. view_browser also draws the README's screenshot (--screenshot docs/viewer.png).
 if(HUAUV_NODE)
-  add_test(NAME view_js_unit COMMAND ${HUAUV_NODE} --test test/ WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/viewer)
+  # files named: node 18 searches a directory given to --test, node 22 takes globs instead
+  add_test(NAME view_js_unit COMMAND ${HUAUV_NODE} --test test/decode.test.mjs test/geometry.test.mjs
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/viewer)
   set_tests_properties(view_js_unit PROPERTIES TIMEOUT 60)
   add_test(NAME view_browser
            COMMAND ${HUAUV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_check.mjs $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/view_browser)
