@@ -194,6 +194,11 @@ try {
     want.forEach((x, c) => assert.ok(Math.abs(s.vehicle[c] - x) <= 4.8e-7, `trial ${i} step ${k}: ${s.vehicle} vs ${want}`));
     assert.equal(s.beamHits, lee.hits[key], `trial ${i} step ${k}: hit points`);
   }
+  // follow: the camera's target moves with the vehicle
+  await page.evaluate(() => { const h = window.huauvView; h.selectTrial(0); h.setStep(3); h.setFollow(true); h.setStep(40); });
+  s = await S(page);
+  s.vehicle.forEach((x, c) => assert.ok(Math.abs(s.cameraTarget[c] - x) < 1e-9, `follow: camera at ${s.cameraTarget}, vehicle ${s.vehicle}`));
+  await page.evaluate(() => { window.huauvView.setFollow(false); window.huauvView.selectFile(0); });  // the camera back
   await page.evaluate(() => { window.huauvView.selectTrial(0); window.huauvView.setStep(5); window.huauvView.stepBy(1); });
   assert.equal((await S(page)).step, 6);
   await page.evaluate(() => window.huauvView.stepBy(-2));

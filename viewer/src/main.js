@@ -636,6 +636,7 @@ function state() {
       pathsVisible: (S.pathObjs || []).filter((l) => l && l.visible).length,
     });
   }
+  st.cameraTarget = controls ? [controls.target.x, controls.target.y, controls.target.z] : null;
   st.waves = water?.waves?.amplitude ?? 0;
   st.surfaceTime = water?.t ?? null;
   st.vehicle = vehicle ? [vehicle.position.x, vehicle.position.y, vehicle.position.z] : null;
