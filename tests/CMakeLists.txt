@@ -115,6 +115,13 @@ add_test(NAME table2_from_models
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/table2_from_models_check.py ${CMAKE_BINARY_DIR}/table2_from_models $<TARGET_FILE:huauv>)
 set_tests_properties(table2_from_models PROPERTIES TIMEOUT 60)
 
+# The shipped navigators (models/navigator/, results/navigator/): every manifest row reproduced by
+# `huauv eval --policy` (scripts/table2_from_models.py checks each against its row). About 5 s.
+add_test(NAME navigator_models
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/table2_from_models.py ${CMAKE_BINARY_DIR}/navigator_models
+                 --models ${CMAKE_SOURCE_DIR}/models/navigator --no-lee --bin $<TARGET_FILE:huauv>)
+set_tests_properties(navigator_models PROPERTIES TIMEOUT 120)
+
 # scripts/ship_models.py refuses a run that did not train its config's episodes (exit 2, nothing
 # written) unless --allow-unfinished, and ships finished runs. About 4 s.
 add_test(NAME ship_models_unfinished
