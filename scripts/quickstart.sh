@@ -6,7 +6,9 @@
 #      tests, 20 trials each. Measured on the development machine: air -> water 20/20 and
 #      water -> air 0/20 for seed 0 (seed 1: 0/20 and 10/20; seed 2: 0/20 and 20/20 at episode
 #      100): after 100 episodes an agent has learned one of the two routes, which one depends on
-#      the seed; the full 1000-episode training learns both (docs/findings.md).
+#      the seed; the full 1000-episode training learns both (docs/findings.md);
+#   3. the shipped env-1 DDPG navigator (models/navigator/) on both tests, 20 trials each: 20/20 and
+#      20/20 (its manifest's 100 trials: 100 % and 100 %).
 # Outputs go to out/quickstart/; out/quickstart/replay.html replays the Lee and DDPG flights in a
 # browser (docs/viewer.md). QUICKSTART_SEED=N picks another training seed.
 # It also installs the binary (`cmake --install build`), so that a new shell has `huauv` on the
@@ -34,7 +36,13 @@ for t in air_water water_air; do
   build/apps/huauv eval "$CFG" --test "$t" --checkpoint "$OUT/ddpg_train/checkpoint.bin" --trials 20 --seed 1000 \
     --out "$OUT/ddpg_eval_$t.h5"
 done
+# A trained agent beside the short training: the shipped env-1 DDPG navigator (models/navigator/,
+# results/navigator/), trained over the whole tank, on both tests; about a second.
+NAV=models/navigator/nav_ddpg_env1_s1.policy
+for t in air_water water_air; do
+  build/apps/huauv eval --policy "$NAV" --test "$t" --trials 20 --seed 1000 --out "$OUT/navigator_eval_$t.h5"
+done
 # The flights to look at: one page, opened from file:// in a browser (docs/viewer.md).
 build/apps/huauv view "$OUT/lee_default.h5" "$OUT/ddpg_eval_air_water.h5" "$OUT/ddpg_eval_water_air.h5" \
-  --out "$OUT/replay.html"
+  "$OUT/navigator_eval_air_water.h5" "$OUT/navigator_eval_water_air.h5" --out "$OUT/replay.html"
 echo "quickstart: results in $OUT (see docs/hdf5_schema.md; scripts/read_h5_example.py prints them; open $OUT/replay.html)"
