@@ -53,8 +53,8 @@ TEST(ReportVariants, OneDifferingKeyLabelsTheRowsByItsLastComponent) {
 TEST(ReportVariants, PerReplicateKeysAndTheComputeSectionMakeNoVariant) {
   const std::string base = "scenario: env1\nmethod: ddpg\n";
   const std::string a = dumped(base + "seed: 1000\neval: {trials: 100}\n");
-  const std::string b = dumped(base + "seed: 7\neval: {trials: 3}\ntrain: {keep_checkpoints_every: 100}\n"
-                                      "scenario: {base: env1, test: water_air}\n");
+  const std::string b = dumped("method: ddpg\nseed: 7\neval: {trials: 3}\ntrain: {keep_checkpoints_every: 100}\n"
+                               "scenario: {base: env1, test: water_air}\n");
   // A `compute: {threads: N}` section does not change results; a binary that does not know it
   // compares the stored text as it is.
   const std::string c = a + "compute:\n  threads: 2\n";
