@@ -98,10 +98,10 @@ def curve(binary, run_dir, lee):
         with h5py.File(h5, "r") as f:
             d, solved = f["/pairs/direction"][()], f["/pairs/solved"][()]
         sc = {k: 100.0 * solved[d == i].mean() for i, k in enumerate(DIRS)}
-        out.append((ep, sc))
-        if all(sc[k] >= lee[k] for k in DIRS):
-            return ep, int(steps[ep - 1]), float(wall[ep - 1]), sc, out
-    return None, None, None, None, out
+        out.append((ep, int(steps[ep - 1]), float(wall[ep - 1]), sc))
+    first = next((c for c in out if all(c[3][k] >= lee[k] for k in DIRS)), None)
+    best = max(out, key=lambda c: (min(c[3].values()), c[0])) if out else None
+    return first, best
 
 
 def main(argv=None):
@@ -154,15 +154,17 @@ def main(argv=None):
     if a.curve:
         if not all(d in lee for d in DIRS):
             fail("--curve needs Lee's score: an --arm CSV with a Lee row, or --lee-air-water and --lee-water-air")
-        lines += [f"First kept checkpoint that solves at least Lee's {lee['air_water']:.1f} % air → water and "
-                  f"{lee['water_air']:.1f} % water → air on the default map:", "",
-                  "| run | episode | env steps | wall time (s) | air → water (%) | water → air (%) |",
-                  "|---|---|---|---|---|---|"]
+        lines += [f"Every kept checkpoint on the default map: the first that solves at least Lee's "
+                  f"{lee['air_water']:.1f} % air → water and {lee['water_air']:.1f} % water → air, with the "
+                  "environment steps and training wall time to it, and the best (by its worse direction):", "",
+                  "| run | first ≥ Lee: episode | env steps | wall time (s) | best: episode | air → water (%) | "
+                  "water → air (%) |", "|---|---|---|---|---|---|---|"]
         for run_dir in a.curve:
-            ep, steps, wall, sc, _ = curve(a.bin, run_dir, lee)
+            first, best = curve(a.bin, run_dir, lee)
             name = os.path.basename(os.path.normpath(run_dir))
-            lines.append(f"| {name} | {ep} | {steps} | {wall:.0f} | {sc['air_water']:.1f} | {sc['water_air']:.1f} |"
-                         if ep else f"| {name} | not reached | | | | |")
+            head = f"| {name} | {first[0]} | {first[1]} | {first[2]:.0f} |" if first else f"| {name} | not reached | | |"
+            lines.append(head + (f" {best[0]} | {best[3]['air_water']:.1f} | {best[3]['water_air']:.1f} |" if best
+                                 else " | | |"))
         lines.append("")
     with open(a.out, "w") as f:
         f.write("\n".join(lines))
