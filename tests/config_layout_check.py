@@ -39,6 +39,12 @@ def normal(text):
         d["medium"].pop("waves", None)
     if d["agent"].get("mirror_augmentation") is False:
         d["agent"].pop("mirror_augmentation")
+    # Keys added since the reference, at their defaults (docs/navigator.md).
+    if d["agent"].get("her") == {"strategy": "none", "k": 4}:
+        d["agent"].pop("her")
+    if d["task"].get("start_sampling") == "fixed" and d["task"].get("tank_clearance") == 0.85:
+        d["task"].pop("start_sampling")
+        d["task"].pop("tank_clearance")
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
