@@ -28,6 +28,14 @@ huauv_module(sim DEPS huauv_config PkgConfig::ODE Eigen3::Eigen)
 huauv_module(control DEPS huauv_sim)
 huauv_module(env DEPS huauv_control)
 huauv_module(rl DEPS huauv_config Eigen3::Eigen Threads::Threads)
+# The BF16 GEMM kernel (agent.precision: bf16) is compiled for AVX512_BF16 whatever the target,
+# and runs only where the CPU has it (rl/gemm_bf16.hpp); without compiler support it is a stub.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512bf16" HUAUV_HAVE_MAVX512BF16)
+if(HUAUV_HAVE_MAVX512BF16)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rl/gemm_bf16.cpp PROPERTIES
+                              COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512bf16")
+endif()
 huauv_module(io DEPS huauv_config hdf5::hdf5_cpp hdf5::hdf5)
 huauv_module(experiment DEPS huauv_env huauv_rl huauv_io spdlog::spdlog Threads::Threads)
 target_compile_definitions(huauv_experiment PRIVATE HUAUV_VERSION="${PROJECT_VERSION}")

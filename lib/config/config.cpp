@@ -68,6 +68,7 @@ const EnumNames<CurrentModel> kCurrents{{{"none", CurrentModel::none},
                                          {"ou", CurrentModel::ou}}};
 const EnumNames<CriticLoss> kCriticLosses{{{"huber", CriticLoss::huber}, {"mse", CriticLoss::mse}}};
 const EnumNames<AgentNoise> kNoises{{{"ou", AgentNoise::ou}, {"gaussian", AgentNoise::gaussian}}};
+const EnumNames<Precision> kPrecisions{{{"fp32", Precision::fp32}, {"bf16", Precision::bf16}}};
 const EnumNames<StartSampling> kStartSamplings{{{"fixed", StartSampling::fixed}, {"tank", StartSampling::tank}}};
 const EnumNames<HerStrategy> kHerStrategies{{{"none", HerStrategy::none},
                                              {"future", HerStrategy::future},
@@ -611,6 +612,7 @@ void fields(V& v, AgentParams& p) {
   v("policy_delay", p.policy_delay, Range{1, 1000});
   v("target_noise", p.target_noise, nonneg);
   v("target_noise_clip", p.target_noise_clip, nonneg);
+  v("precision", p.precision, kPrecisions);
 }
 template <class V>
 void fields(V& v, TrainParams& p) {
@@ -632,6 +634,13 @@ template <class V>
 void fields(V& v, ComputeParams& p) {
   v("threads", p.threads, Range{1, 256});
   v("fill_cores", p.fill_cores, Range{0, 256});
+  // The name for agent.precision: refused with where it is, since a compute key is no
+  // part of the experiment's identity and precision changes the results.
+  if constexpr (std::is_same_v<V, Parser>)
+    if (const YAML::Node n = v.take("precision"))
+      v.fail(n.Mark(), v.full("precision"),
+             "precision changes the results, so it is an experiment key, not a compute one: set agent.precision "
+             "(fp32 or bf16)");
 }
 // Top level, except `scenario`, which is handled separately (name or mapping with overrides).
 template <class V>

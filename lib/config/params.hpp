@@ -224,6 +224,8 @@ struct TaskParams {
 enum class Method { lee, ddpg, sac, td3 };
 enum class CriticLoss { huber, mse };
 enum class AgentNoise { ou, gaussian };
+// Input precision of the networks' large products in the updates (rl/gemm.hpp).
+enum class Precision { fp32, bf16 };
 // Hindsight Experience Replay (Andrychowicz et al. 2017; docs/navigator.md): which achieved
 // positions of an episode's target segment replace its target. none: off (the paper).
 enum class HerStrategy { none, future, final_goal, episode };
@@ -268,6 +270,12 @@ struct AgentParams {
   int policy_delay = 2;
   double target_noise = 0.2;
   double target_noise_clip = 0.5;
+  // bf16: the updates' hidden-layer products (forward, weight and input gradients) take BF16
+  // inputs, rounded to nearest even, with fp32 accumulation (AVX512_BF16; refused where the CPU
+  // lacks it). Weights, Adam, targets, losses, the buffer and acting stay fp32. It changes the
+  // results, so it is an agent key, dumped and part of the identity, not a compute one
+  // (docs/findings.md, "BF16 updates").
+  Precision precision = Precision::fp32;
 };
 
 struct TrainParams {

@@ -3,7 +3,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/config.hpp"
 #include "rl/ddpg.hpp"
+#include "rl/gemm.hpp"
 #include "rl/sac.hpp"
 #include "rl/td3.hpp"
 
@@ -18,13 +20,19 @@ int store_transition(Agent& agent, int arrival_repeats, const float* s, const fl
 
 std::unique_ptr<Agent> make_agent(Method m, const AgentParams& p, int obs_dim, int act_dim,
                                   std::uint64_t seed) {
+  // No silent fallback: runs would differ by machine without saying so (rl/gemm.hpp).
+  if (m != Method::lee && p.precision == Precision::bf16 && !gemm_bf16_available())
+    throw ConfigError(std::string("agent.precision: bf16 needs a CPU with AVX512_BF16 (the avx512_bf16 flag of "
+                                  "/proc/cpuinfo; AMD Zen 4 on, Intel Cooper Lake and Sapphire Rapids on)") +
+                      (gemm_uses_avx512() ? "" : " and a binary built for AVX-512") +
+                      "; this one has none. Use agent.precision: fp32 here (its results differ from bf16's)");
   switch (m) {
     case Method::ddpg: return std::make_unique<Ddpg>(p, obs_dim, act_dim, seed);
     case Method::sac: return std::make_unique<Sac>(p, obs_dim, act_dim, seed);
     case Method::td3: return std::make_unique<Td3>(p, obs_dim, act_dim, seed);
     case Method::lee: break;
   }
-  throw std::invalid_argument(std::string("make_agent: method '") + method_name(m) + "' is not a learning agent");
+  throw std::invalid_argument(std::string("make_agent: method '") + rl::method_name(m) + "' is not a learning agent");
 }
 
 }  // namespace huauv::rl

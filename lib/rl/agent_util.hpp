@@ -4,6 +4,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -19,6 +20,17 @@
 #include "rl/thread_pool.hpp"
 
 namespace huauv::rl {
+
+inline GemmPrecision gemm_precision(Precision p) { return p == Precision::bf16 ? GemmPrecision::bf16 : GemmPrecision::fp32; }
+inline const char* precision_name(Precision p) { return p == Precision::bf16 ? "bf16" : "fp32"; }
+
+// GEMM buffers in agent.precision (std::invalid_argument for bf16 where the CPU lacks it;
+// make_agent refuses that case first, naming the key). The learners' every scratch is one.
+inline std::unique_ptr<GemmScratch> make_scratch(Precision p) {
+  auto s = std::make_unique<GemmScratch>();
+  s->set_precision(gemm_precision(p));
+  return s;
+}
 
 enum class LossKind { mse, huber };
 

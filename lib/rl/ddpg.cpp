@@ -31,7 +31,7 @@ DdpgLearner<T>::DdpgLearner(const AgentParams& p, int obs_dim, int act_dim, int 
       critic_target(critic.sizes(), Activation::relu, Activation::identity),
       obs_dim_(obs_dim),
       act_dim_(act_dim),
-      scratch_(std::make_unique<GemmScratch>()),
+      scratch_(make_scratch(p.precision)),
       actor_ws_(actor, max_batch, scratch_.get()),
       critic_ws_(critic, max_batch, scratch_.get()),
       act_ws_(actor, 1, scratch_.get()),

@@ -4,6 +4,7 @@
 
 #include "rl/gemm.hpp"
 
+#include "rl/gemm_bf16.hpp"
 #include "rl/thread_pool.hpp"
 
 #include <Eigen/Core>
@@ -38,6 +39,9 @@ static_assert(kMC % kMR == 0 && kNC % kNR == 0 && kMC > 0 && kNC > 0);
 
 constexpr std::size_t kABytes = sizeof(float) * kMC * kKC;
 constexpr std::size_t kBBytes = sizeof(float) * kKC * kNC;
+// The BF16 kernel packs into the same buffers, and splits C into the same micro-panels.
+static_assert(kABytes >= detail::kBf16ABytes && kBBytes >= detail::kBf16BBytes);
+static_assert(detail::kBf16MR == kMR && detail::kBf16NR == kNR);
 
 template <class T>
 using MatMap = Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>, 0, Eigen::OuterStride<>>;
@@ -333,6 +337,15 @@ void gemm_avx512(Op ta, Op tb, int m, int n, int k, const float* A, int lda, con
   }
 }
 
+// One thread's blocked product in the scratch's precision (the buffers of `buf`).
+void gemm_blocked(GemmPrecision prec, Op ta, Op tb, int m, int n, int k, const float* A, int lda, const float* B,
+                  int ldb, float* C, int ldc, bool accumulate, GemmScratch& buf) {
+  if (prec == GemmPrecision::bf16)
+    detail::gemm_bf16_block(ta == Op::T, tb == Op::T, m, n, k, A, lda, B, ldb, C, ldc, accumulate, buf.a(), buf.b());
+  else
+    gemm_avx512(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, buf);
+}
+
 // Products below this many FLOPs stay on one thread (a dispatch costs microseconds).
 constexpr double kParallelFlops = 1e6;
 // Chunks per thread: more chunks let the running threads absorb one that is not scheduled
@@ -364,18 +377,18 @@ void gemm_avx512_threads(Op ta, Op tb, int m, int n, int k, const float* A, int 
         if (split_m) {
           const int i0 = mp * c / chunks * kMR, i1 = std::min(m, mp * (c + 1) / chunks * kMR);
           const float* a = A + (ta == Op::N ? static_cast<std::size_t>(i0) : i0 * la);
-          gemm_avx512(ta, tb, i1 - i0, n, k, a, lda, B, ldb, C + i0, ldc, accumulate, s.part(slot));
+          gemm_blocked(s.precision(), ta, tb, i1 - i0, n, k, a, lda, B, ldb, C + i0, ldc, accumulate, s.part(slot));
         } else {
           const int j0 = np * c / chunks * kNR, j1 = std::min(n, np * (c + 1) / chunks * kNR);
           const float* b = B + (tb == Op::N ? j0 * lb : static_cast<std::size_t>(j0));
-          gemm_avx512(ta, tb, m, j1 - j0, k, A, lda, b, ldb, C + j0 * lc, ldc, accumulate, s.part(slot));
+          gemm_blocked(s.precision(), ta, tb, m, j1 - j0, k, A, lda, b, ldb, C + j0 * lc, ldc, accumulate, s.part(slot));
         }
       };
       s.pool().run(chunks, chunk);
       return;
     }
   }
-  gemm_avx512(ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, s);
+  gemm_blocked(s.precision(), ta, tb, m, n, k, A, lda, B, ldb, C, ldc, accumulate, s);
 }
 
 #endif  // HUAUV_GEMM_AVX512
@@ -407,9 +420,32 @@ void GemmScratch::set_threads(int threads) {
   parts_.clear();
 #if HUAUV_GEMM_AVX512
   if (threads == 1) return;
-  for (int p = 1; p < threads; ++p) parts_.push_back(std::make_unique<GemmScratch>());
+  for (int p = 1; p < threads; ++p) {
+    parts_.push_back(std::make_unique<GemmScratch>());
+    parts_.back()->precision_ = precision_;
+  }
   pool_ = std::make_unique<ThreadPool>(threads);
 #endif
+}
+
+void GemmScratch::set_precision(GemmPrecision p) {
+  if (p == GemmPrecision::bf16 && !gemm_bf16_available())
+    throw std::invalid_argument("GemmScratch::set_precision: bf16 needs a CPU with AVX512_BF16 and a binary built with it");
+  precision_ = p;
+  for (auto& part : parts_) part->precision_ = p;
+}
+
+bool gemm_bf16_available() {
+#if HUAUV_GEMM_AVX512
+  return detail::gemm_bf16_supported();
+#else
+  return false;
+#endif
+}
+
+const char* gemm_kernel_name(GemmPrecision p) {
+  if (p == GemmPrecision::bf16) return gemm_bf16_available() ? "avx512_bf16" : "unavailable";
+  return gemm_uses_avx512() ? "avx512" : "eigen";
 }
 
 bool gemm_uses_avx512() {
