@@ -2,7 +2,7 @@
 """huauv's SAC update against PyTorch's, measured side by side in one run (issue 15 §4).
 
   bench/torch_ratio.py [--bin build/apps/huauv/huauv] [--config configs/experiments/table2/paper/sac_env1.yaml]
-                       [--rounds 5] [--seconds 1]
+                       [--rounds 5] [--seconds 1] [--precision fp32|bf16]
 
 Each round runs, in an order that alternates between rounds:
   - `huauv bench CONFIG --threads 1` and `--threads 2` (JSON): ms per SAC update, the analytic
@@ -10,6 +10,10 @@ Each round runs, in an order that alternates between rounds:
   - PyTorch's SAC update on the same networks and batch at torch.set_num_threads(1) and (2), with
     OpenBLAS's own thread count set to match (openblas_set_num_threads), and torch.mm on the
     same GEMM shape (OpenBLAS's sgemm).
+With --precision bf16 (issue 33): `huauv bench --precision bf16` (agent.precision: BF16 inputs
+to the hidden layers' products, fp32 accumulation) against the same PyTorch update under
+torch.autocast("cpu", dtype=torch.bfloat16) (its Linear layers in BF16, parameters and Adam in
+fp32), and both GEMMs with BF16 inputs (huauv's AVX512_BF16 kernel, torch.mm on bfloat16).
 It prints one table of medians over the rounds (min and max in brackets), the machine load
 (`uptime`) before and after, and the CPUs each side obtained (CPU time / wall time of its
 measurement; spinning threads count): on a busy machine a second thread finds no free core. The PyTorch update is the best CPU form of CleanRL's SAC that we
@@ -157,6 +161,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--seconds", type=float, default=1.0, help="time per measurement")
     ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--precision", choices=("fp32", "bf16"), default="fp32",
+                    help="bf16: huauv --precision bf16 against torch.autocast bfloat16")
     ap.add_argument("--keep-openblas-env", action="store_true",
                     help="leave OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE as the environment sets them")
     args = ap.parse_args()
@@ -172,6 +178,16 @@ def main():
     M, K, N = 512, 512, 256
     A, B = torch.rand(M, K), torch.rand(K, N)
     C = torch.empty(M, N)
+    bf16 = args.precision == "bf16"
+    if bf16:
+        A, B, C = A.bfloat16(), B.bfloat16(), C.bfloat16()
+
+    def torch_update():
+        if bf16:
+            with torch.autocast("cpu", dtype=torch.bfloat16):
+                net.update()
+        else:
+            net.update()
 
     load_before = sh(["uptime"]).strip()
     res = {}  # (who, threads) -> list of (ms per update, GEMM GFLOP/s)
@@ -187,14 +203,14 @@ def main():
             r0, w0 = resource.getrusage(ru), time.perf_counter()
             if who == "huauv":
                 j = json.loads(sh([args.bin, "bench", args.config, "--json", "--threads", str(t),
-                                   "--seconds", str(args.seconds)]))
+                                   "--seconds", str(args.seconds), "--precision", args.precision]))
                 gflop = j["sac"]["gflop_per_update"]
                 row = [j["sac"]["update_ms"], j["gemm_gflops"]]
                 cpu_roof.setdefault(t, []).append(j["sac"]["roofline_ratio_cpu"])
             else:
                 torch.set_num_threads(t)
                 set_blas_threads(t)
-                ms = per_call(net.update, args.seconds, 5) * 1e3
+                ms = per_call(torch_update, args.seconds, 5) * 1e3
                 g = per_call(lambda: torch.mm(A, B, out=C), args.seconds * 0.5, 20)
                 row = [ms, 2.0 * M * N * K / g * 1e-9]
             r1, w1 = resource.getrusage(ru), time.perf_counter()
@@ -204,7 +220,8 @@ def main():
 
     med = lambda xs: statistics.median(xs)
     print(f"SAC update, {args.config}: actor/critics {agent['actor_hidden']}, batch {agent['batch_size']}, "
-          f"{gflop:.3f} GFLOP per update (huauv's count)")
+          f"{gflop:.3f} GFLOP per update (huauv's count), precision {args.precision}"
+          + (" (torch: autocast bfloat16)" if bf16 else ""))
     print(f"torch {torch.__version__}; BLAS {blas_config} ({blas_path}); huauv {sh([args.bin, '--version']).strip()}")
     if removed:
         print(f"removed from the environment before loading torch: {' '.join(removed)}")

@@ -199,6 +199,9 @@ int main(int argc, char** argv) {
   bench->add_option("--set", sets, set_help)->allow_extra_args(false);
   std::optional<std::string> bench_threads;
   bench->add_option("--threads", bench_threads, "threads of the updates and the GEMM (compute.threads, default 1)");
+  std::optional<std::string> bench_precision;
+  bench->add_option("--precision", bench_precision,
+                    "fp32 or bf16 (agent.precision); bf16 also times fp32 in the same rounds");
 
   // --- report
   auto* report = app.add_subcommand("report", "Write Table II (md, csv) with few-seed statistics, and provenance, "
@@ -294,6 +297,7 @@ int main(int argc, char** argv) {
     if (*bench) {
       const double seconds = parse_seconds(bench_seconds);
       ov.option("--threads", bench_threads, "compute.threads");
+      ov.option("--precision", bench_precision, "agent.precision");
       const auto c = load(bench_config, ov.list);
       return huauv::run_bench_command(c, seconds, bench_json, std::cout);
     }

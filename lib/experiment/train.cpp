@@ -14,6 +14,7 @@
 #include "experiment/train_run.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
+#include "rl/gemm.hpp"
 
 namespace huauv {
 
@@ -258,6 +259,10 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   }
   write_config_copy(paths, opt, loop.episode);
   log->file().set_attr("/", "episodes_requested", opt.episodes);
+  // The kernel of the updates' products (agent.precision is in the config attribute).
+  log->file().set_attr("/", "gemm_kernel", std::string(rl::gemm_kernel_name(
+                                               cfg.agent.precision == Precision::bf16 ? rl::GemmPrecision::bf16
+                                                                                     : rl::GemmPrecision::fp32)));
 
   NavEnv env(cfg);
   ProgressMeter meter(loop, opt.episodes);
