@@ -89,6 +89,18 @@ TEST(CliOptions, UnknownKeysAndMalformedSetsAreRefused) {
                  "--set agent.critic_loss=auto: agent.critic_loss: must be one of huber, mse, got 'auto'");
 }
 
+// A GRIDSPEC key given twice, inline or in a file: exit 2 naming both places, as a config's.
+TEST(CliOptions, DuplicateGridSpecKeysAreRefused) {
+  expect_refused("eval " + lee("air_water") + " --grid '{trials: 1, spacing: 3, spacing: 2}'",
+                 "grid spec --grid '{trials: 1, spacing: 3, spacing: 2}':1:25: spacing: duplicate key, already given "
+                 "at --grid '{trials: 1, spacing: 3, spacing: 2}':1:13 (YAML keys must be unique; remove one)");
+  const fs::path spec = tmp("dup_grid.yaml");
+  std::ofstream(spec) << "spacing: 3\ntrials: 1\nspacing: 2\n";
+  expect_refused("eval " + lee("air_water") + " --grid " + spec.string(),
+                 "grid spec " + spec.string() + ":3:1: spacing: duplicate key, already given at " + spec.string() +
+                     ":1:1 (YAML keys must be unique; remove one)");
+}
+
 TEST(CliConfigShow, SetAndSourcesShowTheResolvedConfigAndWhoSetEachKey) {
   CmdResult r = run("config show quick --set agent.tau=0.02 --set seed=4");
   ASSERT_EQ(r.rc, 0) << r.out;

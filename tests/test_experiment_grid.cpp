@@ -197,6 +197,24 @@ TEST(GridSpecParse, EveryKeyAndItsErrors) {
   EXPECT_NE(e.find("trials"), std::string::npos) << e;
 }
 
+TEST(GridSpecParse, ADuplicateKeyIsRefusedNamingBothPlaces) {
+  auto error_of = [](const std::string& spec) {
+    try {
+      parse_grid_spec(spec);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of("{spacing: 1, spacing: 2}"),
+            "grid spec --grid '{spacing: 1, spacing: 2}':1:14: spacing: duplicate key, already given at "
+            "--grid '{spacing: 1, spacing: 2}':1:2 (YAML keys must be unique; remove one)");
+  const auto file = tmp("dup.yaml");
+  std::ofstream(file) << "trials: 2\nspacing: 2\ntrials: 3\n";
+  EXPECT_EQ(error_of(file.string()), "grid spec " + file.string() + ":3:1: trials: duplicate key, already given at " +
+                                         file.string() + ":1:1 (YAML keys must be unique; remove one)");
+}
+
 TEST(GridGeometry, PosesThatCannotBeUsedAreRefused) {
   const ExperimentConfig c = load("lee_env2_air_water.yaml");
   auto error_of = [&](GridSpec s) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 #include "config/config.hpp"
 #include "experiment/log_tables.hpp"
@@ -84,9 +85,16 @@ GridSpec parse_grid_spec(const std::string& spec) {
   }
   if (root.IsNull()) return g;
   if (!root.IsMap()) rd.fail(root, "grid", "expected a mapping of grid keys");
+  // YAML 1.2 requires unique keys; yaml-cpp keeps both, and the loop below would take the last,
+  // so a repeated key is refused naming both places, as config files are (config.cpp).
+  std::map<std::string, YAML::Mark> seen;
   for (const auto& kv : root) {
     std::string key;
     if (!scalar_as(kv.first, key)) rd.fail(kv.first, "grid", "a key must be a name");
+    if (const auto [first, fresh] = seen.emplace(key, kv.first.Mark()); !fresh)
+      rd.fail(kv.first, key,
+              "duplicate key, already given at " + rd.source + ":" + std::to_string(first->second.line + 1) + ":" +
+                  std::to_string(first->second.column + 1) + " (YAML keys must be unique; remove one)");
     const YAML::Node& v = kv.second;
     if (key == "spacing") {
       g.spacing = rd.real(v, key);
