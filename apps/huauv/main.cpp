@@ -224,6 +224,9 @@ int main(int argc, char** argv) {
   view->add_option("--max-rows", view_cmd.max_rows,
                    "trajectory rows embedded at most, over all files; beyond it every trial keeps every k-th "
                    "step (default: 300000)");
+  bool view_no_replay = false;
+  view->add_flag("--no-replay", view_no_replay,
+                 "do not fly grid files' pairs again for the replay of their cells (docs/viewer.md)");
 
   try {
     app.parse(argc, argv);
@@ -293,7 +296,10 @@ int main(int argc, char** argv) {
     }
     if (*export_policy) return huauv::run_export_policy_command(export_ckpt, export_config, export_out, std::cout);
     if (*report) return huauv::run_report_command(report_cmd, std::cout);
-    if (*view) return huauv::view::run_view_command(view_cmd, std::cout);
+    if (*view) {
+      view_cmd.replay_grids = !view_no_replay;
+      return huauv::view::run_view_command(view_cmd, std::cout, std::cerr);
+    }
     if (*bench) {
       const double seconds = parse_seconds(bench_seconds);
       ov.option("--threads", bench_threads, "compute.threads");

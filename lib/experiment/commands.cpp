@@ -51,67 +51,76 @@ std::string unused_output_path(const std::string& name) {
   }
 }
 
+EvalPolicy::EvalPolicy() = default;
+EvalPolicy::~EvalPolicy() = default;
+
+std::unique_ptr<EvalPolicy> make_eval_policy(const ExperimentConfig& cfg, const std::string& config_source,
+                                             const std::string& checkpoint, const std::string& policy_file,
+                                             std::uint64_t seed) {
+  auto p = std::make_unique<EvalPolicy>();
+  if (!policy_file.empty()) {
+    if (!checkpoint.empty()) throw UsageError("--policy and --checkpoint: give one of them");
+    p->shipped = std::make_shared<PolicyFile>(load_policy_file(policy_file));
+    check_policy_config(*p->shipped, policy_file, cfg, config_source);
+    p->policy = [s = p->shipped](const Observation& o) {
+      float act[kActDim];
+      s->policy.act(o.data(), act);
+      return Eigen::Vector3d(act[0], act[1], act[2]);
+    };
+  } else if (cfg.method == Method::lee) {
+    if (!checkpoint.empty()) throw UsageError("--checkpoint given but the config's method is lee (no network)");
+  } else {
+    if (checkpoint.empty())
+      throw UsageError(std::string("method ") + method_name(cfg.method) +
+                       " needs --checkpoint PATH (a checkpoint.bin written by `huauv train`)");
+    p->agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
+    load_agent_from_checkpoint(checkpoint, *p->agent);
+    p->agent->set_threads(cfg.compute.threads);
+    p->policy = [a = p->agent.get(), explore = cfg.eval.explore](const Observation& o) {
+      float act[kActDim];
+      a->act(o.data(), act, explore);
+      return Eigen::Vector3d(act[0], act[1], act[2]);
+    };
+  }
+  EvalOptions& opt = p->opt;
+  if (p->shipped) {
+    opt.learner_state = [alpha = p->shipped->provenance.alpha] { return LearnerState{alpha, 0}; };
+  } else if (p->agent && cfg.eval.continue_training) {
+    p->continued = std::make_unique<ContinuedTrainingTest>(cfg, *p->agent, seed);
+    p->continued->attach(opt);
+    p->policy = p->continued->policy();
+  } else if (p->agent) {
+    opt.learner_state = [a = p->agent.get()] { return LearnerState{a->alpha(), 0}; };
+    if (cfg.eval.explore) {
+      opt.policy_kind = PolicyKind::explore;
+      opt.begin_trial = [a = p->agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
+    }
+  }
+  opt.checkpoint = p->shipped ? policy_file : checkpoint;
+  return p;
+}
+
 int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::atomic<bool>& stop, std::ostream& out) {
   // The config is resolved and validated, start and target included (LoadedConfig); the trial
   // seed is recorded as the config's seed.
   ExperimentConfig cfg = c.cfg;
   cfg.seed = cmd.seed;
 
-  Policy policy;
-  std::unique_ptr<rl::Agent> agent;
-  std::shared_ptr<PolicyFile> shipped;
-  if (!cmd.policy.empty()) {
-    if (!cmd.checkpoint.empty()) throw UsageError("--policy and --checkpoint: give one of them");
-    shipped = std::make_shared<PolicyFile>(load_policy_file(cmd.policy));
-    check_policy_config(*shipped, cmd.policy, cfg, c.source);
-    policy = [p = shipped](const Observation& o) {
-      float act[kActDim];
-      p->policy.act(o.data(), act);
-      return Eigen::Vector3d(act[0], act[1], act[2]);
-    };
-  } else if (cfg.method == Method::lee) {
-    if (!cmd.checkpoint.empty()) throw UsageError("--checkpoint given but the config's method is lee (no network)");
-  } else {
-    if (cmd.checkpoint.empty())
-      throw UsageError(std::string("method ") + method_name(cfg.method) +
-                       " needs --checkpoint PATH (a checkpoint.bin written by `huauv train`)");
-    agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
-    load_agent_from_checkpoint(cmd.checkpoint, *agent);
-    agent->set_threads(cfg.compute.threads);
-    policy = [a = agent.get(), explore = cfg.eval.explore](const Observation& o) {
-      float act[kActDim];
-      a->act(o.data(), act, explore);
-      return Eigen::Vector3d(act[0], act[1], act[2]);
-    };
-  }
-  EvalOptions opt;
-  std::optional<ContinuedTrainingTest> continued;
-  if (shipped) {
-    opt.learner_state = [alpha = shipped->provenance.alpha] { return LearnerState{alpha, 0}; };
-  } else if (agent && cfg.eval.continue_training) {
-    continued.emplace(cfg, *agent, cmd.seed);
-    continued->attach(opt);
-    policy = continued->policy();
-  } else if (agent) {
-    opt.learner_state = [a = agent.get()] { return LearnerState{a->alpha(), 0}; };
-    if (cfg.eval.explore) {
-      opt.policy_kind = PolicyKind::explore;
-      opt.begin_trial = [a = agent.get(), sigma = cfg.eval.noise_sigma](std::uint64_t s) { a->reset_exploration(s, sigma); };
-    }
-  }
+  const std::unique_ptr<EvalPolicy> ep = make_eval_policy(cfg, c.source, cmd.checkpoint, cmd.policy, cmd.seed);
+  const Policy& policy = ep->policy;
+  EvalOptions opt = ep->opt;
+  const auto& continued = ep->continued;
   if (cmd.grid) {
     if (continued)
       throw UsageError("--grid with eval.continue_training: the agent would learn from pair to pair, so each pair's "
                        "result would depend on the grid's order; evaluate a fixed policy");
     opt.seed = cmd.seed;
     opt.out = cmd.out;
-    opt.checkpoint = shipped ? cmd.policy : cmd.checkpoint;
     return run_grid_command(cfg, cmd, opt, policy, stop, out);
   }
   opt.trials = cmd.trials;
   opt.seed = cmd.seed;
   opt.out = cmd.out;
-  opt.checkpoint = shipped ? cmd.policy : cmd.checkpoint;
   opt.record_trajectories = cmd.record_trajectories;
   create_output_parent(cmd.out);
   const auto t0 = std::chrono::steady_clock::now();

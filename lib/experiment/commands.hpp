@@ -2,6 +2,7 @@
 // return the process exit code; apps/huauv only parses arguments and calls them.
 #pragma once
 #include <atomic>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -12,6 +13,12 @@
 #include "experiment/eval.hpp"
 
 namespace huauv {
+
+namespace rl {
+class Agent;
+}
+struct PolicyFile;
+class ContinuedTrainingTest;
 
 // A bad command line that the argument parser cannot see (e.g. --checkpoint for method lee).
 struct UsageError : std::runtime_error {
@@ -51,6 +58,25 @@ void create_output_parent(const std::string& file);
 // `name` if no file of that name exists, else the first free NAME-2.EXT, NAME-3.EXT, ...: the
 // default output of `eval` (eval.h5, grid.h5), so that a default never overwrites a result.
 std::string unused_output_path(const std::string& name);
+
+// The policy that `huauv eval` flies and the EvalOptions hooks it needs (policy_kind,
+// learner_state, begin_trial, the continued-training hooks; `checkpoint` for provenance): from
+// `policy_file` (a .policy, checked against cfg, named `config_source` in messages), from
+// `checkpoint` (methods ddpg, sac, td3) or, for method lee, none (an empty Policy). Throws
+// UsageError for a missing or contradictory source, FormatError for a bad file. `huauv view`
+// builds a grid file's policy with it too, to fly the grid's pairs again (docs/viewer.md).
+struct EvalPolicy {
+  Policy policy;
+  EvalOptions opt;  // the hooks above only; trials, seed, out and poses are the caller's
+  std::unique_ptr<rl::Agent> agent;
+  std::shared_ptr<PolicyFile> shipped;
+  std::unique_ptr<ContinuedTrainingTest> continued;  // eval.continue_training
+  EvalPolicy();
+  ~EvalPolicy();
+};
+std::unique_ptr<EvalPolicy> make_eval_policy(const ExperimentConfig& cfg, const std::string& config_source,
+                                             const std::string& checkpoint, const std::string& policy_file,
+                                             std::uint64_t seed);
 
 int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::atomic<bool>& stop, std::ostream& out);
 // The --grid part of run_eval_command, with the policy and its hooks built (commands_grid.cpp).

@@ -26,6 +26,8 @@ std::array<double, N> arr(const Eigen::Matrix<double, N, 1>& v) {
   return a;
 }
 
+}  // namespace
+
 TrajectoryRow trajectory_row(int trial, int step, const NavEnv& env, const Eigen::Vector3d& action, double reward,
                              bool lee) {
   const VehicleState& s = env.vehicle();
@@ -45,8 +47,6 @@ TrajectoryRow trajectory_row(int trial, int step, const NavEnv& env, const Eigen
   row.reward = reward;
   return row;
 }
-
-}  // namespace
 
 TrialColumns trial_columns(int i, std::uint64_t seed, const TrialResult& r) {
   TrialColumns c;

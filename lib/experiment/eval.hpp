@@ -77,6 +77,10 @@ using TransitionHook = decltype(EvalOptions::on_transition);
 // The outcome columns of trial i, flown with `seed` (log_tables.hpp).
 TrialColumns trial_columns(int i, std::uint64_t seed, const TrialResult& r);
 
+// The /trajectory row of `env` at `step` of `trial` (the action NaN for lee), as run_eval records it.
+TrajectoryRow trajectory_row(int trial, int step, const NavEnv& env, const Eigen::Vector3d& action, double reward,
+                             bool lee);
+
 TrialResult run_trial(NavEnv& env, const Vector3& start, double start_yaw, const Vector3& target,
                       std::uint64_t seed, const Policy& policy, const StepObserver& observer = {},
                       const TransitionHook& on_transition = {});

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <set>
 
 #include "config/config.hpp"
@@ -13,6 +14,7 @@
 #include "experiment/version.hpp"
 #include "io/atomic_file.hpp"
 #include "io/h5_output.hpp"
+#include "view/grid_replay.hpp"
 #include "view/viewer_bundle.hpp"
 
 namespace fs = std::filesystem;
@@ -272,16 +274,38 @@ void common_attrs(Json& j, const File& f, const std::string& kind) {
   j.key("seed"); j.integer(f.attr_i("seed", 0));
 }
 
-// /trajectory of an eval file, every `stride`-th step of each trial and its last.
-void trajectory_json(Json& j, const File& f, std::int64_t stride, FileSummary& sum) {
+// /trajectory of an eval file as columns, checked.
+TrajectoryColumns read_trajectory(const File& f) {
   const std::string t = "/trajectory";
   f.need(t + "/trial", -1, 1);
   const std::int64_t n = f.r.rows(t + "/trial");
   const std::vector<std::tuple<std::string, int>> need = {
       {"step", 1}, {"time", 1}, {"position", 3}, {"orientation", 4}, {"ranges", 0}, {"medium", 1}, {"distance", 1}};
   for (const auto& [c, w] : need) f.need(t + "/" + c, n, w);
-  const auto trial = f.i64(t + "/trial");
-  const auto step = f.i64(t + "/step");
+  TrajectoryColumns c;
+  c.trial = f.i64(t + "/trial");
+  c.step = f.i64(t + "/step");
+  c.time = f.f64(t + "/time");
+  c.position = f.f64(t + "/position");
+  c.orientation = f.f64(t + "/orientation");
+  c.beams = f.r.width(t + "/ranges");
+  c.ranges = f.f64(t + "/ranges");
+  c.medium = f.f64(t + "/medium");
+  c.distance = f.f64(t + "/distance");
+  for (const auto& [name, w, col] : {std::tuple{"reward", 1, &c.reward}, std::tuple{"linear_velocity", 3, &c.linear_velocity}}) {
+    if (!f.r.exists(t + "/" + name)) continue;
+    f.need(t + "/" + name, n, w);
+    *col = f.f64(t + "/" + name);
+  }
+  return c;
+}
+
+// Trajectory columns, every `stride`-th step of each trial and its last. `what` names them in
+// errors (the file's /trajectory, or a grid's flights).
+void trajectory_json(Json& j, const File& f, const TrajectoryColumns& c, std::int64_t stride, FileSummary& sum) {
+  const std::int64_t n = c.rows();
+  const auto& trial = c.trial;
+  const auto& step = c.step;
   std::vector<std::int64_t> keep;  // rows kept
   keep.reserve(static_cast<std::size_t>(n / stride + 1));
   // Runs of one trial: [trial, first kept row, kept rows]
@@ -304,7 +328,6 @@ void trajectory_json(Json& j, const File& f, std::int64_t stride, FileSummary& s
       std::copy_n(v.begin() + keep[k] * w, w, out.begin() + static_cast<std::ptrdiff_t>(k * w));
     return out;
   };
-  j.key("trajectory");
   j.begin('{');
   j.key("stride"); j.integer(stride);
   j.key("rows_in_file"); j.integer(n);
@@ -319,18 +342,14 @@ void trajectory_json(Json& j, const File& f, std::int64_t stride, FileSummary& s
   j.end(']');
   std::vector<double> steps_d(step.begin(), step.end());
   j.key("step"); j.raw(column(pick(steps_d, 1), 1, Col::i32));
-  j.key("time"); j.raw(column(pick(f.f64(t + "/time"), 1), 1, Col::f32));
-  j.key("position"); j.raw(column(pick(f.f64(t + "/position"), 3), 3, Col::f32));
-  j.key("orientation"); j.raw(column(pick(f.f64(t + "/orientation"), 4), 4, Col::f32));
-  const int beams = f.r.width(t + "/ranges");
-  j.key("ranges"); j.raw(column(pick(f.f64(t + "/ranges"), beams), beams, Col::f32));
-  j.key("medium"); j.raw(column(pick(f.f64(t + "/medium"), 1), 1, Col::u8));
-  j.key("distance"); j.raw(column(pick(f.f64(t + "/distance"), 1), 1, Col::f32));
-  for (const auto& [c, w] : std::vector<std::tuple<std::string, int>>{{"reward", 1}, {"linear_velocity", 3}}) {
-    if (!f.r.exists(t + "/" + c)) continue;
-    f.need(t + "/" + c, n, w);
-    j.key(c); j.raw(column(pick(f.f64(t + "/" + c), w), w, Col::f32));
-  }
+  j.key("time"); j.raw(column(pick(c.time, 1), 1, Col::f32));
+  j.key("position"); j.raw(column(pick(c.position, 3), 3, Col::f32));
+  j.key("orientation"); j.raw(column(pick(c.orientation, 4), 4, Col::f32));
+  j.key("ranges"); j.raw(column(pick(c.ranges, c.beams), c.beams, Col::f32));
+  j.key("medium"); j.raw(column(pick(c.medium, 1), 1, Col::u8));
+  j.key("distance"); j.raw(column(pick(c.distance, 1), 1, Col::f32));
+  if (!c.reward.empty()) { j.key("reward"); j.raw(column(pick(c.reward, 1), 1, Col::f32)); }
+  if (!c.linear_velocity.empty()) { j.key("linear_velocity"); j.raw(column(pick(c.linear_velocity, 3), 3, Col::f32)); }
   j.end('}');
   sum.trajectories = true;
   sum.rows = n;
@@ -350,13 +369,14 @@ void eval_json(Json& j, const File& f, std::int64_t stride, FileSummary& sum) {
   sum.trials = table_json(j, f, "/eval", kTrialCols);
   j.end('}');
   if (f.r.exists("/trajectory")) {
-    trajectory_json(j, f, stride, sum);
+    j.key("trajectory");
+    trajectory_json(j, f, read_trajectory(f), stride, sum);
   } else {
     j.key("trajectory"); j.raw("null");
   }
 }
 
-void grid_json(Json& j, const File& f, FileSummary& sum) {
+void grid_json(Json& j, const File& f, const GridReplay* replay, std::int64_t stride, FileSummary& sum) {
   j.key("grid");
   j.begin('{');
   j.key("trials_per_pair"); j.integer(f.attr_i("trials_per_pair", 0));
@@ -381,8 +401,19 @@ void grid_json(Json& j, const File& f, FileSummary& sum) {
   cols.push_back({"min_range", Col::f64, 1});
   sum.trials = table_json(j, f, "/trials", cols);
   j.end('}');
+  // The pairs flown again (grid_replay.hpp): `runs` index the /trials rows.
+  j.key("replay");
+  if (replay && replay->ok) {
+    trajectory_json(j, f, replay->flights, stride, sum);
+  } else {
+    j.raw("null");
+  }
+  j.key("replay_note");
+  j.str(!replay ? "not flown again (--no-replay)" : replay->ok ? "" : replay->why);
   j.end('}');
-  sum.rows = pairs;
+  sum.pairs = pairs;
+  if (replay) sum.replay_seconds = replay->seconds;
+  if (replay && !replay->ok) sum.replay_why = replay->why;
 }
 
 void train_json(Json& j, const File& f, FileSummary& sum) {
@@ -400,11 +431,12 @@ void train_json(Json& j, const File& f, FileSummary& sum) {
 
 }  // namespace
 
-PageData read_page_data(const ViewCommand& cmd) {
+PageData read_page_data(const ViewCommand& cmd, std::ostream* err) {
   if (cmd.files.empty()) throw UsageError("view: give at least one FILE.h5");
   if (cmd.max_rows < 1) throw UsageError("view: --max-rows must be at least 1");
   std::vector<File> files;
   std::vector<std::string> kinds;
+  std::vector<std::unique_ptr<GridReplay>> replays;  // per file; null: no grid, or not flown
   std::int64_t traj_rows = 0;
   for (const auto& p : cmd.files) {
     try {
@@ -416,6 +448,19 @@ PageData read_page_data(const ViewCommand& cmd) {
         f.bad("kind '" + kind + "' is not one huauv view shows (eval, grid, train)");
       if (kind == "eval" && f.r.exists("/trajectory/step")) traj_rows += f.r.rows("/trajectory/step");
       kinds.push_back(kind);
+      if (kind == "grid" && cmd.replay_grids) {
+        f.need("/pairs/pair", -1, 1);  // the page's own checks come later; these the flights need first
+        for (const char* c : {"/trials/pair", "/trials/trial", "/trials/outcome", "/trials/steps"}) f.need(c, -1, 1);
+        if (err) *err << "view: " << p << ": flying its " << f.r.rows("/trials/pair")
+                      << " trials again for the replay of its cells\n" << std::flush;
+        replays.emplace_back(std::make_unique<GridReplay>(replay_grid(p, f.r)));
+        const GridReplay& g = *replays.back();
+        if (g.ok) traj_rows += g.flights.rows();
+        else if (err) *err << "huauv: view: " << p << ": its cells cannot be replayed: " << g.why
+                           << "; the page lists their trials and gives the command that flies them\n";
+      } else {
+        replays.emplace_back();
+      }
       files.push_back(std::move(f));
     } catch (const io::IoError& e) {
       throw UsageError(p + ": cannot read: " + e.what());
@@ -441,7 +486,7 @@ PageData read_page_data(const ViewCommand& cmd) {
       common_attrs(j, f, kinds[i]);
       scene_json(j, f);
       if (kinds[i] == "eval") eval_json(j, f, stride, sum);
-      if (kinds[i] == "grid") grid_json(j, f, sum);
+      if (kinds[i] == "grid") grid_json(j, f, replays[i].get(), stride, sum);
       if (kinds[i] == "train") train_json(j, f, sum);
       j.end('}');
     } catch (const io::IoError& e) {
@@ -477,8 +522,8 @@ std::string page_html(const std::string& data_json, const std::string& title) {
   return h;
 }
 
-int run_view_command(const ViewCommand& cmd, std::ostream& out) {
-  const PageData d = read_page_data(cmd);
+int run_view_command(const ViewCommand& cmd, std::ostream& out, std::ostream& err) {
+  const PageData d = read_page_data(cmd, &err);
   std::string title = "huauv view:";
   for (const auto& f : d.files) {
     title += ' ';  // not " " + name: GCC 12 warns (-Wrestrict) on that
@@ -499,7 +544,18 @@ int run_view_command(const ViewCommand& cmd, std::ostream& out) {
       else
         out << ", " << f.rows << " trajectory rows";
     }
-    if (f.kind == "grid") out << " in " << f.rows << " pairs";
+    if (f.kind == "grid") {
+      out << " in " << f.pairs << " pairs";
+      char secs[32];
+      std::snprintf(secs, sizeof secs, "%.2f", f.replay_seconds);
+      if (f.trajectories && f.stride > 1)
+        out << ", flown again in " << secs << " s for the replay: " << f.rows << " trajectory rows, every " << f.stride
+            << "th step kept: " << f.rows_embedded;
+      else if (f.trajectories)
+        out << ", flown again in " << secs << " s for the replay: " << f.rows << " trajectory rows";
+      else
+        out << ", no replay (" << (f.replay_why.empty() ? "--no-replay" : f.replay_why) << ")";
+    }
     out << "\n";
   }
   char size[64];

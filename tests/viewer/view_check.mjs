@@ -124,6 +124,9 @@ run(["eval", "--policy", join(root, "models/ddpg_env1_s2.policy"), "--test", "wa
 run(["eval", "default", "--trials", "3", "--no-trajectories", "--out", "nt.h5"]);
 run(["eval", "default", "--trials", "1", "--set", "medium.waves={amplitude: 0.2, period: 3}", "--out", "waves.h5"]);
 run(["eval", "default", "--grid", "{spacing: 3, trials: 1}", "--out", "grid.h5"]);
+// an agent's grid (a shipped policy): 20 pairs of 2 trials, in a second
+const policy = join(root, "models/ddpg_env1_s2.policy");
+run(["eval", "--policy", policy, "--grid", "{spacing: 3.0}", "--trials", "2", "--seed", "1000", "--out", "agrid.h5"]);
 run(["train", "quick", "--episodes", "4", "--set", "train.eval_every=2", "--out", "train_run"]);
 log("files written");
 
@@ -151,20 +154,34 @@ for (const [f, msg] of bad) {
 log("bad inputs refused (exit 2, no page)");
 
 // ---------------------------------------------------------------- the pages
-const grid = facts({ "grid.h5": [] })["grid.h5"];
+const { "grid.h5": grid, "agrid.h5": agrid } = facts({ "grid.h5": [], "agrid.h5": [] });
 
 run(["view", "lee.h5", "ddpg.h5", "nt.h5", "--out", "out/replay.html"]);
-// A grid keeps no trajectories: its first pair flown again as an eval, trial i with seed S + i
-// as in the grid, gives the replay of that cell (the same outcomes and steps as the grid's).
-const p0 = grid.pair0;
-run(["eval", "default", "--start", p0.start.join(","), "--target", p0.target.join(","), "--trials", String(grid.trials_per_pair),
-     "--seed", String(grid.seed), "--out", "pair0.h5"]);
+// The agent grid's first pair flown directly by `huauv eval`, trial i with seed S + i as in the
+// grid: the page's replay of that cell must be these flights.
+const a0 = agrid.pair0;
+run(["eval", "--policy", policy, "--start", a0.start.join(","), "--target", a0.target.join(","), "--trials", String(agrid.trials_per_pair),
+     "--seed", String(agrid.seed), "--out", "apair.h5"]);
 const F = facts({ "lee.h5": ["0:0", "0:1", "1:7", "0:mid", "0:last"], "ddpg.h5": [], "nt.h5": [],
-                  "train_run/train.h5": [], "waves.h5": ["0:10"], "pair0.h5": [] });
-const [lee, ddpg, nt, train, waves, pair0] = ["lee.h5", "ddpg.h5", "nt.h5", "train_run/train.h5", "waves.h5", "pair0.h5"].map((f) => F[f]);
-assert.deepEqual(pair0.outcome, p0.outcome);
-assert.deepEqual(pair0.steps, p0.steps);
-run(["view", "grid.h5", "pair0.h5", "--out", "grid.html"]);
+                  "train_run/train.h5": [], "waves.h5": ["0:10"], "apair.h5": ["0:0", "0:1", "0:mid", "0:last", "1:5", "1:mid", "1:last"] });
+const [lee, ddpg, nt, train, waves, apair] = ["lee.h5", "ddpg.h5", "nt.h5", "train_run/train.h5", "waves.h5", "apair.h5"].map((f) => F[f]);
+assert.deepEqual(apair.outcome, a0.outcome);
+assert.deepEqual(apair.steps, a0.steps);
+let vr = run(["view", "grid.h5", "--out", "grid.html"]);
+assert.match(vr.stdout, /grid\.h5: grid, \d+ trials in \d+ pairs, flown again in [\d.]+ s for the replay/, vr.stdout);
+vr = run(["view", "agrid.h5", "--out", "agrid.html"]);
+assert.match(vr.stdout, /flown again in [\d.]+ s for the replay/, vr.stdout);
+// Its policy moved away: no replay (stderr and the page say why), the map and the listing as
+// before, and an eval of the pair given beside it is offered instead.
+copyFileSync(W("agrid.h5"), W("moved.h5"));
+py("import h5py\nwith h5py.File('moved.h5','a') as f: f.attrs['checkpoint'] = 'models/moved_away.policy'");
+vr = run(["view", "moved.h5", "apair.h5", "--out", "moved.html"]);
+assert.match(vr.stderr, /moved\.h5: its cells cannot be replayed: its policy source models\/moved_away\.policy \(the checkpoint attribute\) is not found/, vr.stderr);
+// A trial that differs from the file's (here the file altered): no replay either.
+copyFileSync(W("grid.h5"), W("altered.h5"));
+py("import h5py\nwith h5py.File('altered.h5','a') as f:\n d = f['trials/steps']; a = d[...]; a.flat[-1] += 1; d[...] = a");
+vr = run(["view", "altered.h5", "--out", "altered.html"]);
+assert.match(vr.stderr, /altered\.h5: its cells cannot be replayed: pair \d+ trial 0 flown again: outcome \d, \d+ steps, .*; the file's: outcome \d, \d+ steps/, vr.stderr);
 run(["view", "train_run/train.h5", "--out", "train.html"]);
 
 const browser = await launch();
@@ -284,28 +301,70 @@ try {
   assert.deepEqual(wp.errors, []);
   await wp.page.close();
 
-  // --- grid: as many cells as the file has pairs; a click selects a cell and lists its trials
+  // --- grid: as many cells as the file has pairs; a click on a cell replays its trials
   const gp = await open(W("grid.html"));
   s = await S(gp.page);
   assert.equal(s.cellsBuilt, grid.pairs);
   assert.deepEqual(s.cellsByDirection, grid.pairs_by_direction);
   assert.equal(s.cellsVisible, grid.pairs_by_direction[String(s.direction)]);
-  const target = await gp.page.evaluate(() => { const h = window.huauvView; h.renderNow(); return h.project(h.cellCentre(0)); });
-  await gp.page.mouse.click(target[0], target[1]);
-  s = await S(gp.page);
-  assert.equal(s.pair, 0, "a click on cell 0 did not select it");
-  assert.equal(s.trialsListed, grid.trials_per_pair);
-  assert.equal(s.replayFile, 1, "the eval of cell 0's pair is not offered as its replay");
-  await gp.page.evaluate(() => window.huauvView.replayPair());
-  s = await S(gp.page);
-  assert.equal(s.kind, "eval");
-  assert.equal(s.trials, grid.trials_per_pair);
-  assert.equal(s.steps, p0.steps[0]);
-  await gp.page.evaluate(() => window.huauvView.selectFile(0));
+  assert.equal(s.gridReplay, true, s.replayNote);
   await gp.page.evaluate(() => window.huauvView.setDirection(1));
   assert.equal((await S(gp.page)).cellsVisible, grid.pairs_by_direction["1"]);
   assert.deepEqual(gp.errors, []);
-  log(`grid page: ${grid.pairs} cells, click selects, trials listed`);
+  await gp.page.close();
+
+  // The agent's grid: a mouse click on cell 0 replays pair 0's trials, the flights that huauv
+  // view flew again, and at step k they are where `huauv eval` of the pair put the vehicle.
+  const ap = await open(W("agrid.html"));
+  s = await S(ap.page);
+  assert.equal(s.cellsBuilt, agrid.pairs);
+  const c0 = await ap.page.evaluate(() => { const h = window.huauvView; h.renderNow(); return h.project(h.cellCentre(0)); });
+  await ap.page.mouse.click(c0[0], c0[1]);
+  s = await S(ap.page);
+  assert.equal(s.pair, 0, "a click on cell 0 did not select it");
+  assert.equal(s.replaying, true, "a click on cell 0 did not replay its trials");
+  assert.equal(s.kind, "eval");
+  assert.equal(s.trials, agrid.trials_per_pair);
+  assert.equal(s.listed, agrid.trials_per_pair);
+  assert.equal(s.steps, apair.steps[0]);
+  for (const [key, want] of Object.entries(apair.positions)) {
+    const [i, k] = key.split(":").map(Number);
+    await ap.page.evaluate((i, k) => { window.huauvView.selectTrial(i); window.huauvView.setStep(k); }, i, k);
+    s = await S(ap.page);
+    assert.equal(s.step, k);
+    assert.equal(s.steps, apair.steps[i]);
+    want.forEach((x, c) => assert.ok(Math.abs(s.vehicle[c] - x) <= 4.8e-7, `replayed pair 0 trial ${i} step ${k}: ${s.vehicle} vs huauv eval's ${want}`));
+    assert.equal(s.beamHits, apair.hits[key], `replayed pair 0 trial ${i} step ${k}: hit points`);
+  }
+  assert.match(await ap.page.$eval("#info", (e) => e.textContent), /flew this grid's pairs again/);
+  await ap.page.evaluate(() => window.huauvView.backToMap());
+  s = await S(ap.page);
+  assert.equal(s.kind, "grid");
+  assert.equal(s.pair, -1);
+  assert.deepEqual(ap.errors, []);
+  await ap.page.close();
+
+  // No replay (the policy moved): the page says why, a click lists the cell's trials, and the
+  // eval of the pair given beside it is offered as the replay.
+  const mp = await open(W("moved.html"));
+  s = await S(mp.page);
+  assert.equal(s.gridReplay, false);
+  assert.match(await mp.page.$eval("#info", (e) => e.textContent), /No replay of the cells: its policy source models\/moved_away\.policy/);
+  const m0 = await mp.page.evaluate(() => { const h = window.huauvView; h.renderNow(); return h.project(h.cellCentre(0)); });
+  await mp.page.mouse.click(m0[0], m0[1]);
+  s = await S(mp.page);
+  assert.equal(s.pair, 0, "a click on cell 0 did not select it");
+  assert.equal(s.replaying, false);
+  assert.equal(s.trialsListed, agrid.trials_per_pair);
+  assert.equal(s.replayFile, 1, "the eval of cell 0's pair is not offered as its replay");
+  await mp.page.evaluate(() => window.huauvView.replayPair());
+  s = await S(mp.page);
+  assert.equal(s.kind, "eval");
+  assert.equal(s.trials, agrid.trials_per_pair);
+  assert.equal(s.steps, a0.steps[0]);
+  assert.deepEqual(mp.errors, []);
+  log(`grid pages: ${grid.pairs} + ${agrid.pairs} cells; a click replays the agent's pair 0 as huauv eval flies it ` +
+      `(agrid.html ${(statSync(W("agrid.html")).size / 1e6).toFixed(2)} MB); without its policy, the listing and the eval beside it`);
 
   // --- training log: episodes and evaluation episodes
   const tp = await open(W("train.html"));

@@ -218,7 +218,14 @@ const S = {
   frac: 0,           // fractional step while playing
   playing: false, speed: 4, filter: "all", overlay: true, follow: false, showBeams: true, bigVehicle: true,
   direction: 0, pair: -1, trialRows: [],
+  gridIdx: -1,       // the grid file whose map is shown (also while a pair of it is replayed)
 };
+
+// The grid file of the map: the current file, or the grid whose pair is being replayed.
+function gridFile() {
+  const f = S.file;
+  return f.kind === "grid" ? f : f.gridIdx !== undefined ? S.data.files[f.gridIdx] : null;
+}
 
 function filterOk(outcome) {
   return S.filter === "all" || ["arrived", "collision", "time-out"][outcome] === S.filter;
@@ -237,6 +244,7 @@ function selectFile(i) {
   const f = S.data.files[i];
   S.file = f;
   S.trial = 0; S.step = 0; S.frac = 0; S.playing = false; S.pair = -1;
+  S.gridIdx = f.kind === "grid" ? i : -1;
   $("file").value = String(i);
   $("curves").style.display = f.kind === "train" ? "block" : "none";
   renderer.domElement.style.display = f.kind === "train" ? "none" : "block";
@@ -293,7 +301,7 @@ function buildPaths() {
 
 function updatePathVisibility() {
   const f = S.file;
-  if (!S.pathObjs) return;
+  if (!S.pathObjs || f.kind !== "eval") return;
   S.pathObjs.forEach((l, i) => { if (l) l.visible = S.overlay && filterOk(f.eval.outcome[i]) && i !== S.trial; });
 }
 
@@ -337,7 +345,7 @@ function setStep(k) {
   const run = f.kind === "eval" ? runOf(f, S.trial) : null;
   let hud = "";
   if (!run) {
-    const p = S.file.kind === "grid" && S.pair >= 0 ? row(f.grid.pairs.start, S.pair) : f.scene.start;
+    const p = f.kind === "grid" && S.pair >= 0 ? row(f.grid.pairs.start, S.pair) : f.scene.start;
     vehicle.position.set(p[0], p[1], p[2]);
     vehicle.quaternion.setFromAxisAngle(new THREE.Vector3(0, 0, 1), f.scene.start_yaw || 0);
     S.vehicleRow = -1;
@@ -435,15 +443,23 @@ function buildGrid(f) {
 }
 
 function updateCells() {
-  const P = S.file.grid.pairs;
+  const P = gridFile().grid.pairs;
+  const replaying = S.file.kind === "eval";
   S.cellObjs.forEach((m, i) => {
     m.visible = P.direction[i] === S.direction;
     m.scale.setScalar(i === S.pair ? 1.12 : 1);
+    // dimmer under a replay, so that the flights show through; still clickable
+    m.material.opacity = replaying && i !== S.pair ? 0.3 : 0.85;
   });
 }
 
+// A click on cell i: with the grid's flights embedded (huauv view flew its pairs again), the
+// cell's trials are replayed as an eval file's; otherwise they are listed with the command that
+// flies them. i = -1: back to the map.
 function selectPair(i) {
-  const f = S.file;
+  const f = gridFile();
+  if (i >= 0 && f.grid.replay) { showPair(i); return; }
+  if (S.file !== f) { S.file = f; S.playing = false; clearLayer("paths"); }
   S.pair = i;
   const P = f.grid.pairs, T = f.grid.trials;
   S.trialRows = [];
@@ -463,11 +479,39 @@ function selectPair(i) {
 // An eval file given beside the grid that flew exactly this pair with the same seeds replays
 // its trials; otherwise the page gives the command that flies them.
 function matchingEval(i) {
-  const f = S.file, P = f.grid.pairs;
+  const f = gridFile(), P = f.grid.pairs;
   const s = row(P.start, i), t = row(P.target, i);
   const near = (a, b) => a.every((x, k) => Math.abs(x - b[k]) < 1e-9);
   return S.data.files.findIndex((e) => e.kind === "eval" && e.trajectory && e.seed === f.seed && e.method === f.method &&
     near(e.scene.start, s) && near(e.scene.target, t));
+}
+
+// Pair i of the grid as an eval file: its /trials rows (the grid's own outcomes and times) and
+// their flights, which huauv view flew again and checked against them (lib/view/grid_replay.hpp).
+function pairFile(g, i) {
+  const P = g.grid.pairs, T = g.grid.trials, R = g.grid.replay;
+  if (!g.replayRuns) g.replayRuns = new Map(R.runs.map(([k, s, n]) => [k, [s, n]]));
+  const rows = [];
+  for (let k = 0; k < T.pair.length; k++) if (T.pair[k] === P.pair[i]) rows.push(k);
+  const ev = {};
+  for (const c of ["trial", "success", "outcome", "collision_cause", "t_air", "t_under", "steps", "final_distance"])
+    ev[c] = rows.map((k) => T[c][k]);
+  return {
+    ...g, kind: "eval", name: `${g.name} pair ${P.pair[i]}`, gridIdx: S.data.files.indexOf(g), gridPair: i, trialRowsOf: rows,
+    scene: { ...g.scene, start: row(P.start, i), target: row(P.target, i), test: "" },
+    eval: ev, trajectory: R, runByTrial: new Map(rows.map((k, j) => [ev.trial[j], g.replayRuns.get(k)])),
+  };
+}
+
+function showPair(i) {
+  const g = gridFile();
+  const f = pairFile(g, i);
+  S.file = f; S.pair = i; S.trialRows = f.trialRowsOf; S.playing = false;
+  buildMarkers(f.scene.start, f.scene.target, f.scene);
+  buildPaths();
+  updateCells();
+  selectTrial(0);
+  renderInfo();
 }
 
 // ---------------------------------------------------------------- side panel
@@ -478,7 +522,19 @@ function renderInfo() {
   const add = (text, cls) => info.appendChild(el("div", cls ? { class: cls } : {}, text));
   add(`${f.name}: ${f.kind}, ${f.method}, ${f.scenario}${f.scene.test ? ", test " + f.scene.test : ""}, seed ${f.seed}`);
   if (!f.complete) add("incomplete run (complete = 0): what it wrote before it stopped", "note");
-  if (f.kind === "eval") {
+  if (f.gridIdx !== undefined) {
+    const g = S.data.files[f.gridIdx], P = g.grid.pairs, i = f.gridPair;
+    const s = row(P.start, i), t = row(P.target, i);
+    add(`pair ${P.pair[i]}: ${P.successes[i]} / ${P.trials[i]} arrived\nstart ${s.map((x) => fmt(x, 2)).join(", ")}  target ${t.map((x) => fmt(x, 2)).join(", ")}`);
+    add(`Replay: huauv view flew this grid's pairs again (its config, ${g.checkpoint ? "the policy " + g.checkpoint : "the Lee baseline"}, trial i with seed ${g.seed} + i); every trial's outcome and steps equal the grid file's. Click another cell for its trials.`, "note");
+    const tr = f.trajectory;
+    if (tr.stride > 1)
+      add(`Decimated: every ${tr.stride}th step of each trial (and its last) is shown, ${tr.rows} of ${tr.rows_in_file} rows of the grid's flights (--max-rows ${S.data.max_rows}).`, "note");
+    const b = el("button", {}, "back to the map");
+    b.onclick = () => selectPair(-1);
+    info.appendChild(b);
+    add(`path colour: air orange, water blue`);
+  } else if (f.kind === "eval") {
     const n = f.eval.trial.length;
     const ok = f.eval.success.reduce((a, b) => a + b, 0);
     add(`${n} trials, ${ok} arrived (${fmt((100 * ok) / Math.max(1, n), 1)} %)`);
@@ -488,7 +544,13 @@ function renderInfo() {
     add(`path colour: air orange, water blue`);
   } else if (f.kind === "grid") {
     const P = f.grid.pairs;
-    add(`${P.pair.length} pairs (cells × directions), ${f.grid.trials_per_pair} trials each. Cell colour: success, red 0 → green 1. Click a cell.`);
+    add(`${P.pair.length} pairs (cells × directions), ${f.grid.trials_per_pair} trials each. Cell colour: success, red 0 → green 1. Click a cell${f.grid.replay ? " to replay its trials" : ""}.`);
+    if (f.grid.replay) {
+      add(`huauv view flew this grid's pairs again, from its config and ${f.checkpoint ? "policy " + f.checkpoint : "the Lee baseline"}: every trial's outcome and steps equal the file's.` +
+        (f.grid.replay.stride > 1 ? ` Decimated: every ${f.grid.replay.stride}th step of each trial (and its last), ${f.grid.replay.rows} of ${f.grid.replay.rows_in_file} rows (--max-rows ${S.data.max_rows}).` : ""), "note");
+    } else {
+      add(`No replay of the cells: ${f.grid.replay_note}.`, "note");
+    }
     if (S.pair >= 0) {
       const i = S.pair;
       const s = row(P.start, i), t = row(P.target, i);
@@ -499,7 +561,8 @@ function renderInfo() {
         b.onclick = () => selectFile(m);
         info.appendChild(b);
       } else {
-        add(`Grid files keep no trajectories. To replay this pair:\nhuauv eval CONFIG${f.checkpoint ? " --checkpoint " + f.checkpoint : ""} --start ${s.join(",")} --target ${t.join(",")} --trials ${f.grid.trials_per_pair} --seed ${f.seed} --out pair${P.pair[i]}.h5\nhuauv view ${f.name} pair${P.pair[i]}.h5`, "note");
+        const src = !f.checkpoint ? "" : f.checkpoint.endsWith(".policy") ? " --policy " + f.checkpoint : " --checkpoint " + f.checkpoint;
+        add(`Grid files keep no trajectories, and this page has no flights of this one. To replay this pair:\nhuauv eval CONFIG${src} --start ${s.join(",")} --target ${t.join(",")} --trials ${f.grid.trials_per_pair} --seed ${f.seed} --out pair${P.pair[i]}.h5\nhuauv view ${f.name} pair${P.pair[i]}.h5`, "note");
       }
     }
   } else {
@@ -568,7 +631,7 @@ function wire() {
   $("beams").onchange = (e) => { S.showBeams = e.target.checked; setStep(S.step); };
   $("big").onchange = (e) => { S.bigVehicle = e.target.checked; vehicle.scale.setScalar(S.bigVehicle ? 3 : 1); };
   $("direction").onchange = (e) => {
-    const d = S.file.grid.directions.split(",")[Number(e.target.value)];
+    const d = gridFile().grid.directions.split(",")[Number(e.target.value)];
     S.direction = d === "water_air" ? 1 : 0;
     selectPair(-1);
   };
@@ -587,7 +650,7 @@ function wire() {
   let down = null;
   renderer.domElement.addEventListener("pointerdown", (e) => { down = [e.clientX, e.clientY]; });
   renderer.domElement.addEventListener("pointerup", (e) => {
-    if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || S.file.kind !== "grid") return;
+    if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || !gridFile()) return;
     const r = renderer.domElement.getBoundingClientRect();
     const ray = new THREE.Raycaster();
     ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
@@ -641,13 +704,17 @@ function state() {
   st.surfaceTime = water?.t ?? null;
   st.vehicle = vehicle ? [vehicle.position.x, vehicle.position.y, vehicle.position.z] : null;
   st.quaternion = vehicle ? [vehicle.quaternion.w, vehicle.quaternion.x, vehicle.quaternion.y, vehicle.quaternion.z] : null;
-  if (f.kind === "grid") {
+  const g = gridFile();
+  if (g) {
     const byDir = {};
-    for (const d of f.grid.pairs.direction) byDir[d] = (byDir[d] || 0) + 1;
+    for (const d of g.grid.pairs.direction) byDir[d] = (byDir[d] || 0) + 1;
     Object.assign(st, {
       cellsBuilt: S.cellObjs.length, cellsVisible: S.cellObjs.filter((m) => m.visible).length,
       cellsByDirection: byDir, direction: S.direction, pair: S.pair, trialsListed: S.listed,
       replayFile: S.pair >= 0 ? matchingEval(S.pair) : -1,
+      // the cell's trials replayed from the flights huauv view embedded (pairFile)
+      replaying: f.gridIdx !== undefined, gridReplay: !!g.grid.replay, replayNote: g.grid.replay_note,
+      gridTrialRows: f.trialRowsOf ?? null,
     });
   }
   if (f.kind === "train") Object.assign(st, S.curves);
@@ -671,6 +738,7 @@ function expose() {
     setFilter: (name) => { S.filter = name; renderList(); updatePathVisibility(); },
     setDirection: (d) => { S.direction = d; selectPair(-1); },
     selectPair, replayPair: () => { const m = matchingEval(S.pair); if (m >= 0) selectFile(m); },
+    backToMap: () => selectPair(-1),
     setFollow: (on) => { $("follow").checked = on; $("follow").onchange({ target: { checked: on } }); },
     setLayer: (name, on) => { layer(name).visible = on; },
     // camera placement for screenshots: from `eye` looking at `at`
