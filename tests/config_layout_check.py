@@ -42,6 +42,8 @@ def normal(text):
     # Keys added since the reference, at their defaults (docs/navigator.md).
     if d["agent"].get("her") == {"strategy": "none", "k": 4}:
         d["agent"].pop("her")
+    if d["agent"].get("precision") == "fp32":
+        d["agent"].pop("precision")
     if d["task"].get("start_sampling") == "fixed" and d["task"].get("tank_clearance") == 0.85:
         d["task"].pop("start_sampling")
         d["task"].pop("tank_clearance")
