@@ -1,5 +1,6 @@
 #include "experiment/her.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace huauv {
@@ -58,8 +59,7 @@ std::vector<HerTransition> HindsightRelabeller::relabel(Rng& rng) const {
       if (!steps_[static_cast<std::size_t>(i)].collision) goals.push_back(i);
     for (int t = b; t <= e && !goals.empty(); ++t) {
       // The goals at or after t: goals is sorted, so they are its tail from `first`.
-      std::size_t first = 0;
-      while (first < goals.size() && goals[first] < t) ++first;
+      const std::size_t first = static_cast<std::size_t>(std::lower_bound(goals.begin(), goals.end(), t) - goals.begin());
       const auto goal_at = [&](int i) { return steps_[static_cast<std::size_t>(i)].position_after; };
       // A colliding step is terminal with reward_collide whatever the goal, and has no goal at or
       // after it: it takes its goals from the whole segment, so that collisions keep their share

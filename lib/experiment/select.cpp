@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -83,12 +84,14 @@ SelectionResult run_selection(const std::string& run_dir, const ValidationSpec& 
   SelectionResult result;
   std::vector<ValidationPair> pairs;
   std::string config_yaml;
+  std::optional<ExperimentConfig> cfg;  // the run's, the same for every checkpoint (checked below)
   for (const std::string& f : files) {
     if (stop.load()) throw std::runtime_error("select: interrupted; " + run_dir + " left as it was");
     PolicyFile pf = policy_from_checkpoint((dir / f).string());
     if (pairs.empty()) {
       config_yaml = pf.config_yaml;
-      pairs = validation_pairs(parse_stored_config(pf.config_yaml, (dir / "config.yaml").string()), spec);
+      cfg = parse_stored_config(pf.config_yaml, (dir / "config.yaml").string());
+      pairs = validation_pairs(*cfg, spec);
     } else if (pf.config_yaml != config_yaml) {
       throw std::runtime_error(run_dir + ": " + f + " was trained with another config than the run's other checkpoints");
     }
@@ -96,8 +99,7 @@ SelectionResult run_selection(const std::string& run_dir, const ValidationSpec& 
     row.episode = pf.provenance.episodes;
     row.checkpoint = f;
     if (f == "checkpoint.bin" && !result.rows.empty() && result.rows.back().episode == row.episode) continue;  // kept copy
-    const ExperimentConfig cfg = parse_stored_config(pf.config_yaml, (dir / "config.yaml").string());
-    NavEnv env(cfg);
+    NavEnv env(*cfg);
     const Policy policy = [&pf](const Observation& o) {
       float act[kActDim];
       pf.policy.act(o.data(), act);
