@@ -76,6 +76,45 @@ runs = sweep.expand(f"{sys.argv[2]}/threads1.yaml", sys.argv[3])["runs"]
 assert [(v["threads"], v["fill_cores"]) for v in runs.values()] == [(1, 0)], runs
 EOF
 
+# The paper-preset ablation (paper_ddpg_ablation.yaml): 13 arms, each one factor away from its end,
+# the paper preset (paper_*) or the results preset (results_*), and that factor is the other end's
+# value (relabelling aside, which neither end has).
+$S prepare "$REPO/configs/sweeps/paper_ddpg_ablation.yaml" "$W/pa" --bin "$BIN" >/dev/null
+[ "$(grep -c '^train,' "$W/pa/manifest.csv")" = 13 ] || { cat "$W/pa/manifest.csv"; fail "paper_ddpg_ablation runs"; }
+"$BIN" config show "$REPO/configs/experiments/table2/paper/ddpg_env1.yaml" | grep -v '^#' > "$W/pa/paper_end.yaml"
+"$BIN" config show "$REPO/configs/experiments/table2/ddpg_env1.yaml" | grep -v '^#' > "$W/pa/results_end.yaml"
+"$PY" - "$W/pa" <<'EOF' || fail "paper_ddpg_ablation arms"
+import sys, yaml
+W = sys.argv[1]
+def leaves(d, p=""):
+    out = {}
+    for k, v in d.items():
+        out.update(leaves(v, f"{p}{k}.") if isinstance(v, dict) else {f"{p}{k}": v})
+    return out
+ends = {e: leaves(yaml.safe_load(open(f"{W}/{e}_end.yaml"))) for e in ("paper", "results")}
+factor = {"progress": {"task.progress_reward"}, "sparse": {"task.progress_reward"},
+          "r05": {"task.train_arrival_radius"}, "r025": {"task.train_arrival_radius"},
+          "tau005": {"agent.tau"}, "tau0001": {"agent.tau"},
+          "lr3e4": {"agent.actor_lr", "agent.critic_lr"}, "lr1e3": {"agent.actor_lr", "agent.critic_lr"},
+          "2x256": {"agent.actor_hidden", "agent.critic_hidden"},
+          "3x512": {"agent.actor_hidden", "agent.critic_hidden"},
+          "noise": {"agent.noise_decay", "agent.noise_sigma_min"}, "her": {"agent.her.strategy"}}
+seen = set()
+for row in open(f"{W}/manifest.csv").read().splitlines()[1:]:
+    f = row.split(",")
+    if f[0] != "train":
+        continue
+    end, arm = f[1].split("_")[:2]
+    cfg = leaves(yaml.safe_load(open(f"{W}/{f[6]}")))
+    other = ends["results" if end == "paper" else "paper"]
+    diff = {k for k in cfg if cfg[k] != ends[end].get(k)} - {"seed"}
+    assert diff == factor[arm], (f[1], diff)
+    if arm != "her":
+        assert all(cfg[k] == other[k] for k in diff), (f[1], {k: (cfg[k], other[k]) for k in diff})
+    seen.add((end, arm))
+assert len(seen) == 13, seen
+EOF
+
 # Errors: exit 2, naming the file and the key.
 bad() {  # bad 'YAML' 'expected message part'
   printf '%s\n' "$1" > "$W/bad.yaml"
