@@ -30,7 +30,7 @@ viewer_npm() {
     (cd "$v" && npm ci --no-audit --no-fund --loglevel=error)
   fi
 }
-# Optional group: the Snakemake workflow and the SLURM test (scripts/slurm_local.sh).
+# Optional group: the Snakemake workflow and the SLURM test (scripts/cluster/slurm_local.sh).
 if [ "${1:-}" = "--slurm" ]; then
   PKGS+=(munge slurm-wlm snakemake procps)
 elif [ $# -gt 0 ]; then

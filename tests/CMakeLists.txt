@@ -55,13 +55,13 @@ add_test(NAME workflow_adopt
 set_tests_properties(workflow_adopt PROPERTIES TIMEOUT 300 LABELS workflow
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
-# scripts/eval_kept_checkpoints.py against direct evaluations of the kept checkpoints.
+# scripts/analysis/eval_kept_checkpoints.py against direct evaluations of the kept checkpoints.
 add_test(NAME eval_kept_checkpoints_quick
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_kept_quick.sh ${CMAKE_BINARY_DIR}/eval_kept_quick)
 set_tests_properties(eval_kept_checkpoints_quick PROPERTIES TIMEOUT 300
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
-# scripts/training_segments.py against segment counts worked out by hand.
+# scripts/analysis/training_segments.py against segment counts worked out by hand.
 add_test(NAME training_segments_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/training_segments_check.py)
 set_tests_properties(training_segments_check PROPERTIES TIMEOUT 60)
@@ -80,7 +80,7 @@ add_test(NAME golden_bit_identity
 set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300 COST 400)
 
 # lib/common/fewseed_stats against scipy.stats: a helper prints the C++ answers as JSON and
-# tests/fewseed_stats_check.py compares them; scripts/plot_seeds.py on a small generated CSV.
+# tests/fewseed_stats_check.py compares them; scripts/publish/plot_seeds.py on a small generated CSV.
 add_executable(fewseed_stats_dump fewseed_stats_dump.cpp)
 target_link_libraries(fewseed_stats_dump PRIVATE huauv_common)
 add_test(NAME fewseed_stats_scipy
@@ -89,26 +89,26 @@ set_tests_properties(fewseed_stats_scipy PROPERTIES TIMEOUT 120)
 add_test(NAME plot_seeds_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_seeds_check.py ${CMAKE_BINARY_DIR}/plot_seeds_check)
 set_tests_properties(plot_seeds_check PROPERTIES TIMEOUT 120)
-# scripts/plot_success_map.py on two small env-2 Lee grids (`huauv eval --grid`).
+# scripts/publish/plot_success_map.py on two small env-2 Lee grids (`huauv eval --grid`).
 add_test(NAME plot_success_map_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_success_map_check.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/plot_success_map_check)
 
-# scripts/agent_maps.py (agent success maps over seeds, beside Lee) on hand-written grid files, of
+# scripts/analysis/agent_maps.py (agent success maps over seeds, beside Lee) on hand-written grid files, of
 # run dirs (seed_sweep.sh and workflow layouts) and a tiny trained policy file, and
-# scripts/checkpoint_spread.py's spreads and final-checkpoint ranks over a committed-style CSV and a run dir, against numbers
+# scripts/analysis/checkpoint_spread.py's spreads and final-checkpoint ranks over a committed-style CSV and a run dir, against numbers
 # worked by hand; a policy's grid against its checkpoint's (huauv eval); refusals (exit 2).
 add_test(NAME agent_maps_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/agent_maps_check.py ${CMAKE_BINARY_DIR}/agent_maps_check $<TARGET_FILE:huauv>)
-set_tests_properties(agent_maps_check PROPERTIES TIMEOUT 60)
+set_tests_properties(agent_maps_check PROPERTIES TIMEOUT 180)
 
-# scripts/mirror_augmented_table.py (results/mirror_augmented/) on hand-made per-seed CSVs: the two
+# scripts/analysis/mirror_augmented_table.py (results/mirror_augmented/) on hand-made per-seed CSVs: the two
 # sides pooled into one 200-trial evaluation (successes, and the times against numpy), the side
 # gap worked by hand, the rows in huauv report's table; a seed given twice or an unknown test exit 2.
 add_test(NAME mirror_augmented_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mirror_augmented_check.py ${CMAKE_BINARY_DIR}/mirror_augmented_check $<TARGET_FILE:huauv>)
 set_tests_properties(mirror_augmented_check PROPERTIES TIMEOUT 60)
 
-# scripts/table2_from_models.py on the shipped ddpg_env1_s2.policy (--no-lee): its eval files and
+# scripts/publish/table2_from_models.py on the shipped ddpg_env1_s2.policy (--no-lee): its eval files and
 # table2_seeds.csv rows equal its manifest rows, a rerun evaluates nothing, an unfinished file is
 # evaluated again, a manifest row it does not reproduce exits 1, bad input exits 2. About 7 s.
 add_test(NAME table2_from_models
@@ -116,13 +116,13 @@ add_test(NAME table2_from_models
 set_tests_properties(table2_from_models PROPERTIES TIMEOUT 60)
 
 # The shipped navigators (models/navigator/, results/navigator/): every manifest row reproduced by
-# `huauv eval --policy` (scripts/table2_from_models.py checks each against its row). About 5 s.
+# `huauv eval --policy` (scripts/publish/table2_from_models.py checks each against its row). About 5 s.
 add_test(NAME navigator_models
-         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/table2_from_models.py ${CMAKE_BINARY_DIR}/navigator_models
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/publish/table2_from_models.py ${CMAKE_BINARY_DIR}/navigator_models
                  --models ${CMAKE_SOURCE_DIR}/models/navigator --no-lee --bin $<TARGET_FILE:huauv>)
 set_tests_properties(navigator_models PROPERTIES TIMEOUT 120)
 
-# scripts/ship_models.py refuses a run that did not train its config's episodes (exit 2, nothing
+# scripts/publish/ship_models.py refuses a run that did not train its config's episodes (exit 2, nothing
 # written) unless --allow-unfinished, and ships finished runs. About 4 s.
 add_test(NAME ship_models_unfinished
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ship_models_check.py ${CMAKE_BINARY_DIR}/ship_models_check $<TARGET_FILE:huauv>)
@@ -145,7 +145,7 @@ add_test(NAME report_scipy
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_check.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/report_check)
 set_tests_properties(report_scipy PROPERTIES TIMEOUT 120)
 
-# profiles/slurm on a private one-node SLURM (scripts/slurm_local.sh): resources, the time-limit
+# profiles/slurm on a private one-node SLURM (scripts/cluster/slurm_local.sh): resources, the time-limit
 # signal, retries and resume, and a clean shutdown by PID. Needs root and `install_deps.sh --slurm`;
 # skipped (77) when not root. About 4 min: the long job under its 1-minute SLURM limit, and the
 # --quick Table II workflow through profiles/slurm against a local run (alongside).
@@ -154,6 +154,11 @@ add_test(NAME slurm_profile_local_cluster
 # COST: the longest tests start first, so that ctest -j2 overlaps them with the short ones.
 set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 600 LABELS slurm COST 1000
                      SKIP_RETURN_CODE 77 ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+# The same private SLURM on a machine whose host name does not resolve (renamed in a UTS
+# namespace of the test's own): up, one batch job on the node, down by PID. About 10 s.
+add_test(NAME slurm_unresolvable_host
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_noresolve.sh ${CMAKE_BINARY_DIR}/slurm_noresolve)
+set_tests_properties(slurm_unresolvable_host PROPERTIES TIMEOUT 120 LABELS slurm SKIP_RETURN_CODE 77)
 
 # huauv view (docs/viewer.md): the page's decoding and geometry under node's test runner, and the
 # pages of real eval, grid and training files in headless Chromium against the files' datasets,

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""CTest: scripts/agent_maps.py and scripts/checkpoint_spread.py against numbers worked by hand.
+"""CTest: scripts/analysis/agent_maps.py and scripts/analysis/checkpoint_spread.py against numbers worked by hand.
 
 - agent_maps.py in one command on
   - a seed_sweep.sh layout of three runs, one still training (no .done marker, skipped): group
@@ -38,7 +38,7 @@ import h5py
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCRIPTS = os.path.join(ROOT, "scripts")
+SCRIPTS = os.path.join(ROOT, "scripts", "analysis")
 sys.path.insert(0, SCRIPTS)
 import checkpoint_spread  # noqa: E402
 import sweep_runs  # noqa: E402

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CTest: scripts/eval_kept_checkpoints.py on a tiny SAC run with a checkpoint kept every
+# CTest: scripts/analysis/eval_kept_checkpoints.py on a tiny SAC run with a checkpoint kept every
 # episode. Its CSV must hold one row per kept checkpoint and direction, each equal to a direct
 # `huauv eval` of that checkpoint, and a rerun must evaluate nothing again.
 set -euo pipefail
@@ -15,7 +15,7 @@ task: {max_steps: 60, train_arrival_radius: 0.5, progress_reward: 10.0}
 train: {episodes: 3, eval_every: 0, keep_checkpoints_every: 1}
 YAML
 "$BIN" train "$OUT/sac.yaml" --out "$OUT/run" > "$OUT/train.log"
-/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 3 --paper 72 75 > "$OUT/kept.txt"
+/usr/bin/python3 "$ROOT/scripts/analysis/eval_kept_checkpoints.py" "$OUT/run" --trials 3 --paper 72 75 > "$OUT/kept.txt"
 CSV="$OUT/run/kept_eval/kept_checkpoints.csv"
 [ "$(tail -n +2 "$CSV" | wc -l)" = 6 ] || { echo "expected 6 rows"; cat "$CSV"; exit 1; }
 [ -s "$OUT/run/kept_eval/kept_checkpoints.png" ] && [ -s "$OUT/run/kept_eval/kept_checkpoints.pdf" ] || { echo "no figure"; exit 1; }
@@ -39,22 +39,22 @@ direct_equals_row 2,3,-1 3 "$CSV" direct
 grep -q "(6 evaluations run, 0 reused)" "$OUT/kept.txt" || { echo "first run"; cat "$OUT/kept.txt"; exit 1; }
 # Resumable: a rerun evaluates nothing again and writes the same CSV.
 cp "$CSV" "$OUT/first.csv"
-/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 3 > "$OUT/rerun.txt"
+/usr/bin/python3 "$ROOT/scripts/analysis/eval_kept_checkpoints.py" "$OUT/run" --trials 3 > "$OUT/rerun.txt"
 grep -q "(0 evaluations run, 6 reused)" "$OUT/rerun.txt" || { echo "rerun"; cat "$OUT/rerun.txt"; exit 1; }
 cmp -s "$CSV" "$OUT/first.csv" || { echo "rerun changed the CSV"; exit 1; }
 # More trials than a file holds: that file is evaluated again.
-/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 4 > "$OUT/more.txt"
+/usr/bin/python3 "$ROOT/scripts/analysis/eval_kept_checkpoints.py" "$OUT/run" --trials 4 > "$OUT/more.txt"
 grep -q "(6 evaluations run, 0 reused)" "$OUT/more.txt" || { echo "--trials 4"; cat "$OUT/more.txt"; exit 1; }
 # --mirror: the reflected tests (y -> -y) into their own files and CSV; episode 2, water -> air
 # equals a direct evaluation from (2, -3, -1), and the unreflected CSV is left as it was.
 cp "$CSV" "$OUT/before_mirror.csv"
-/usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT/run" --trials 4 --mirror > "$OUT/mirror.txt"
+/usr/bin/python3 "$ROOT/scripts/analysis/eval_kept_checkpoints.py" "$OUT/run" --trials 4 --mirror > "$OUT/mirror.txt"
 grep -q "(6 evaluations run, 0 reused)" "$OUT/mirror.txt" || { echo "--mirror"; cat "$OUT/mirror.txt"; exit 1; }
 MCSV="$OUT/run/kept_eval/kept_checkpoints_mirror.csv"
 [ "$(tail -n +2 "$MCSV" | wc -l)" = 6 ] && [ -s "$OUT/run/kept_eval/kept_checkpoints_mirror.png" ] || { echo "mirror outputs"; exit 1; }
 cmp -s "$CSV" "$OUT/before_mirror.csv" || { echo "--mirror changed the unreflected CSV"; exit 1; }
 direct_equals_row 2,-3,-1 4 "$MCSV" direct_mirror
 # A run without kept checkpoints is a clear error.
-set +e; /usr/bin/python3 "$ROOT/scripts/eval_kept_checkpoints.py" "$OUT" > "$OUT/err.txt" 2>&1; rc=$?; set -e
+set +e; /usr/bin/python3 "$ROOT/scripts/analysis/eval_kept_checkpoints.py" "$OUT" > "$OUT/err.txt" 2>&1; rc=$?; set -e
 [ "$rc" != 0 ] && grep -q "keep_checkpoints_every" "$OUT/err.txt" || { echo "missing checkpoints: rc=$rc"; cat "$OUT/err.txt"; exit 1; }
 echo "eval_kept_checkpoints ok"

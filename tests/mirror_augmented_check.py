@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""CTest mirror_augmented_check: scripts/mirror_augmented_table.py on hand-made per-seed CSVs.
+"""CTest mirror_augmented_check: scripts/analysis/mirror_augmented_table.py on hand-made per-seed CSVs.
 
 Two sides of one test pooled into one evaluation of 200 trials: the successes add up, and the
 times' mean and population std equal numpy's over the two sides' trials put together (each side's
@@ -16,7 +16,7 @@ import sys
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SCRIPT = os.path.join(os.path.dirname(HERE), "scripts", "mirror_augmented_table.py")
+SCRIPT = os.path.join(os.path.dirname(HERE), "scripts", "analysis", "mirror_augmented_table.py")
 W, BIN = sys.argv[1], sys.argv[2]
 shutil.rmtree(W, ignore_errors=True)
 os.makedirs(W)

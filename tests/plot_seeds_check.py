@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""CTest: scripts/plot_seeds.py draws PNG + PDF from a small generated per-seed CSV, and stops
+"""CTest: scripts/publish/plot_seeds.py draws PNG + PDF from a small generated per-seed CSV, and stops
 with exit code 2 and a message naming the file, line and column on bad input.
 
 Usage: plot_seeds_check.py OUT_DIR
@@ -12,8 +12,8 @@ import sys
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCRIPT = os.path.join(ROOT, "scripts", "plot_seeds.py")
-sys.path.insert(0, os.path.join(ROOT, "scripts"))
+SCRIPT = os.path.join(ROOT, "scripts", "publish", "plot_seeds.py")
+sys.path.insert(0, os.path.join(ROOT, "scripts", "publish"))
 import plot_seeds  # noqa: E402
 
 out_dir = sys.argv[1]

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""CTest: scripts/plot_success_map.py draws a PNG from small `huauv eval --grid` files, its
+"""CTest: scripts/publish/plot_success_map.py draws a PNG from small `huauv eval --grid` files, its
 fractions are those of the files, and it refuses a file that is not a complete grid (exit 2).
 
 Usage: plot_success_map_check.py HUAUV OUT_DIR
@@ -14,8 +14,8 @@ import h5py
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCRIPT = os.path.join(ROOT, "scripts", "plot_success_map.py")
-sys.path.insert(0, os.path.join(ROOT, "scripts"))
+SCRIPT = os.path.join(ROOT, "scripts", "publish", "plot_success_map.py")
+sys.path.insert(0, os.path.join(ROOT, "scripts", "publish"))
 import plot_seeds  # noqa: E402
 import plot_success_map  # noqa: E402
 

@@ -8,7 +8,7 @@ scipy.stats: the IQM (trim_mean 0.25), the Wilson interval of each evaluation
 by the rank check of tests/fewseed_stats_check.py: two random streams, so each endpoint must sit
 at rank p of scipy's replicates within 5 Monte-Carlo sd). Then: the paper-inside flags, the
 verdicts with and without a measured cause, the duplicate refusal (exit 2, both files named),
-bad input (exit 2), and the per-seed figures of scripts/plot_figures.py.
+bad input (exit 2), and the per-seed figures of scripts/publish/plot_figures.py.
 
 Usage: report_check.py HUAUV_BINARY OUT_DIR
 """
@@ -253,7 +253,7 @@ check(r.returncode == 2, f"input as output: rc {r.returncode} {r.stderr}")
 # --- the per-seed figures, one per env ------------------------------------------------------------
 r = report("--seeds-csv", a, "--seeds-csv", b, "--out", out)
 check(r.returncode == 0, r.stderr)
-r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "plot_figures.py"), out],
+r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "publish", "plot_figures.py"), out],
                    capture_output=True, text=True)
 check(r.returncode == 0, f"plot_figures: {r.stderr}")
 for env in (1, 2):

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""scripts/ship_models.py refuses a run that did not train its config's episodes (exit 2, before
+"""scripts/publish/ship_models.py refuses a run that did not train its config's episodes (exit 2, before
 writing anything) unless --allow-unfinished, and ships a finished one (issue 29).
 
   ship_models_check.py WORKDIR HUAUV_BIN
@@ -14,7 +14,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 work, binary = sys.argv[1], sys.argv[2]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
-ship = [sys.executable, os.path.join(ROOT, "scripts/ship_models.py"), "--bin", binary, "--trials", "2"]
+ship = [sys.executable, os.path.join(ROOT, "scripts/publish/ship_models.py"), "--bin", binary, "--trials", "2"]
 
 
 def sh(cmd, rc=0):

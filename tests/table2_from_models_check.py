@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""CTest: scripts/table2_from_models.py on the shipped ddpg_env1_s2.policy (--no-lee), against
-its rows of models/manifest.csv (the numbers scripts/ship_models.py recorded from its checkpoint).
+"""CTest: scripts/publish/table2_from_models.py on the shipped ddpg_env1_s2.policy (--no-lee), against
+its rows of models/manifest.csv (the numbers scripts/publish/ship_models.py recorded from its checkpoint).
 
 - The two eval files OUT/eval/env1_{air_water,water_air}_ddpg_s2.h5 exist, are complete, and
   hold the manifest's success count; nothing else (no .tmp) is left in OUT/eval.
@@ -25,7 +25,7 @@ import sys
 import h5py
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCRIPT = os.path.join(ROOT, "scripts", "table2_from_models.py")
+SCRIPT = os.path.join(ROOT, "scripts", "publish", "table2_from_models.py")
 out, huauv = sys.argv[1], sys.argv[2]
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)

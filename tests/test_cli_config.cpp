@@ -11,8 +11,8 @@
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
-#include "experiment/checkpoint.hpp"
-#include "experiment/train.hpp"
+#include "experiment/train/checkpoint.hpp"
+#include "experiment/train/train.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
 

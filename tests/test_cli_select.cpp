@@ -1,4 +1,4 @@
-// huauv select (experiment/select.hpp): the validation pairs keep the sampler's clearances and
+// huauv select (experiment/eval/select.hpp): the validation pairs keep the sampler's clearances and
 // stay clear of the named tests' poses; every checkpoint's score equals `huauv eval` of its
 // pairs one by one; the pick is the best (the later on a tie), copied bit for bit; bad input
 // exits 2.
@@ -13,7 +13,7 @@
 
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
-#include "experiment/select.hpp"
+#include "experiment/eval/select.hpp"
 
 using namespace huauv;
 using huauv::test::run_huauv;

@@ -11,8 +11,8 @@
 
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
-#include "experiment/continued_training.hpp"
-#include "experiment/eval.hpp"
+#include "experiment/train/continued_training.hpp"
+#include "experiment/eval/eval.hpp"
 #include "io/h5_output.hpp"
 #include "rl/ddpg.hpp"
 #include "rl/sac.hpp"

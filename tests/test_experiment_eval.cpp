@@ -9,7 +9,7 @@
 
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
-#include "experiment/eval.hpp"
+#include "experiment/eval/eval.hpp"
 #include "io/h5_output.hpp"
 
 namespace fs = std::filesystem;

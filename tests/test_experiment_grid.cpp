@@ -1,4 +1,4 @@
-// `huauv eval --grid` (lib/experiment/eval_grid.hpp): the grid's geometry against the scenario
+// `huauv eval --grid` (lib/experiment/eval/eval_grid.hpp): the grid's geometry against the scenario
 // (docs/model.md §1), its Table II pairs bit for bit against `huauv eval`, bad GRIDSPECs, and
 // an interrupted grid.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
-#include "experiment/eval_grid.hpp"
+#include "experiment/eval/eval_grid.hpp"
 #include "io/h5_output.hpp"
 
 namespace fs = std::filesystem;

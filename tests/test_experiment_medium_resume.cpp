@@ -5,7 +5,7 @@
 #include <string>
 
 #include "config/config.hpp"
-#include "experiment/train.hpp"
+#include "experiment/train/train.hpp"
 
 using namespace huauv;
 

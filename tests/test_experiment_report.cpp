@@ -8,7 +8,7 @@
 
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
-#include "experiment/report.hpp"
+#include "experiment/report/report.hpp"
 
 namespace fs = std::filesystem;
 using huauv::test::CmdResult;

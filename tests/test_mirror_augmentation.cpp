@@ -20,9 +20,9 @@
 
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
-#include "experiment/checkpoint.hpp"
-#include "experiment/policy_file.hpp"
-#include "experiment/train.hpp"
+#include "experiment/train/checkpoint.hpp"
+#include "experiment/policy/policy_file.hpp"
+#include "experiment/train/train.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
 

@@ -1,4 +1,4 @@
-// Goal relabelling (agent.her, experiment/her.hpp) and tank-wide start sampling
+// Goal relabelling (agent.her, experiment/train/her.hpp) and tank-wide start sampling
 // (task.start_sampling: tank), against NavEnv itself:
 //   - on states of real flights, in air and under water, in env 1 and env 2, with and without
 //     the progress term: a relabelled observation, reward, arrival and next observation equal
@@ -21,8 +21,8 @@
 
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
-#include "experiment/her.hpp"
-#include "experiment/train.hpp"
+#include "experiment/train/her.hpp"
+#include "experiment/train/train.hpp"
 #include "train_test_util.hpp"
 
 namespace fs = std::filesystem;

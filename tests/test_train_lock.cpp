@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "cli_test_util.hpp"
-#include "experiment/train_run.hpp"
+#include "experiment/train/train_run.hpp"
 #include "io/h5_output.hpp"
 
 namespace fs = std::filesystem;

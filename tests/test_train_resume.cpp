@@ -7,8 +7,8 @@
 
 #include "train_test_util.hpp"
 #include "config/config.hpp"
-#include "experiment/checkpoint.hpp"
-#include "experiment/train.hpp"
+#include "experiment/train/checkpoint.hpp"
+#include "experiment/train/train.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
 

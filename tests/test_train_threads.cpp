@@ -14,8 +14,8 @@
 
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
-#include "experiment/train.hpp"
-#include "experiment/train_run.hpp"
+#include "experiment/train/train.hpp"
+#include "experiment/train/train_run.hpp"
 #include "io/h5_output.hpp"
 #include "train_test_util.hpp"
 

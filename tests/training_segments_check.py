@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""CTest: scripts/training_segments.py against segment counts worked out by hand."""
+"""CTest: scripts/analysis/training_segments.py against segment counts worked out by hand."""
 import os
 import subprocess
 import sys
@@ -9,8 +9,8 @@ import h5py
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCRIPT = os.path.join(ROOT, "scripts", "training_segments.py")
-sys.path.insert(0, os.path.join(ROOT, "scripts"))
+SCRIPT = os.path.join(ROOT, "scripts", "analysis", "training_segments.py")
+sys.path.insert(0, os.path.join(ROOT, "scripts", "analysis"))
 import training_segments as ts  # noqa: E402
 
 # Episode 0 (even: first target in water), 3 arrivals, then a range collision:

@@ -17,8 +17,8 @@
 
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
-#include "experiment/policy_file.hpp"
-#include "experiment/select.hpp"
+#include "experiment/policy/policy_file.hpp"
+#include "experiment/eval/select.hpp"
 #include "experiment/version.hpp"
 #include "rl/serialize.hpp"
 #include "view/view.hpp"
@@ -291,7 +291,7 @@ int main(int argc, char** argv) {
       return rc;
     }
     if (*select) {
-      huauv::run_selection(select_run, select_spec, 1, g_stop, std::cout);
+      huauv::run_selection(select_run, select_spec, g_stop, std::cout);
       return kExitOk;
     }
     if (*export_policy) return huauv::run_export_policy_command(export_ckpt, export_config, export_out, std::cout);

@@ -1,7 +1,7 @@
 # Table II, the authors' code preset (scripts/reproduce_table2.sh --preset code).
 # Run it: scripts/workflow.sh configs/sweeps/table2_code.yaml OUT (format: docs/cluster.md "Sweep spec").
 # The Table II layout: OUT/train/{method}_env{env}_s{seed}/, OUT/eval/env{env}_{test}_{method}_s{seed}.h5
-# and the LEE rows OUT/eval/env{env}_{test}_lee.h5, read by huauv report and scripts/plot_figures.py.
+# and the LEE rows OUT/eval/env{env}_{test}_lee.h5, read by huauv report and scripts/publish/plot_figures.py.
 seeds: 1
 tests: [air_water, water_air]
 trials: 100

@@ -1,7 +1,7 @@
 # Quick smoke Table II (scripts/reproduce_table2.sh --quick; CTest reproduce_table2_quick and golden_bit_identity): tiny networks, a few episodes, 10 trials; the LEE rows are the full configs.
 # Run it: scripts/workflow.sh configs/sweeps/table2_quick.yaml OUT (format: docs/cluster.md "Sweep spec").
 # The Table II layout: OUT/train/{method}_env{env}_s{seed}/, OUT/eval/env{env}_{test}_{method}_s{seed}.h5
-# and the LEE rows OUT/eval/env{env}_{test}_lee.h5, read by huauv report and scripts/plot_figures.py.
+# and the LEE rows OUT/eval/env{env}_{test}_lee.h5, read by huauv report and scripts/publish/plot_figures.py.
 seeds: 1
 tests: [air_water, water_air]
 trials: 10

@@ -1,7 +1,7 @@
 # Table II, the results preset, at 8 training seeds a row (results/seed_sweep/). Seeds 0-3 of
-# some rows were trained before this spec by scripts/seed_sweep.sh; their evaluations are in
+# some rows were trained before this spec by the retired scripts/seed_sweep.sh; their evaluations are in
 # results/table2_seeds.csv and results/seed_sweep/new_seeds.csv. Kept checkpoints every 100
-# episodes give the along-training view (scripts/checkpoint_spread.py).
+# episodes give the along-training view (scripts/analysis/checkpoint_spread.py).
 # Run it: scripts/workflow.sh configs/sweeps/table2_seeds.yaml OUT [--seeds 4-7] (docs/cluster.md).
 seeds: "0-7"
 tests: [air_water, water_air]

@@ -298,7 +298,7 @@ struct EvalParams {
   bool explore = false;
   double noise_sigma = 0.075;  // the authors' DDPG script's OU max_sigma, its test-time value
   // true: the whole test of the authors' scripts, which restart from the saved networks and run
-  // the test trials through their training loop (experiment/continued_training.hpp): trials
+  // the test trials through their training loop (experiment/train/continued_training.hpp): trials
   // 0, 10, 20, ... act deterministically; the others act as in training (as `explore`), are
   // stored, and update the networks once per step once the fresh buffer passes the warmup.
   bool continue_training = false;

@@ -10,11 +10,11 @@
 #include <memory>
 
 #include "config/config.hpp"
-#include "experiment/checkpoint.hpp"
-#include "experiment/continued_training.hpp"
-#include "experiment/policy_file.hpp"
-#include "experiment/train.hpp"
-#include "experiment/train_run.hpp"
+#include "experiment/train/checkpoint.hpp"
+#include "experiment/train/continued_training.hpp"
+#include "experiment/policy/policy_file.hpp"
+#include "experiment/train/train.hpp"
+#include "experiment/train/train_run.hpp"
 #include "experiment/version.hpp"
 #include "rl/agent.hpp"
 

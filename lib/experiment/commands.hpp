@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "config/params.hpp"
-#include "experiment/eval.hpp"
+#include "experiment/eval/eval.hpp"
 
 namespace huauv {
 
@@ -39,7 +39,7 @@ struct EvalCommand {
   std::string checkpoint;
   std::string policy;  // a policy file (docs/policy_format.md), instead of checkpoint
   bool record_trajectories = true;
-  // --grid [GRIDSPEC] (experiment/eval_grid.hpp): fly a grid of start/target pairs instead of
+  // --grid [GRIDSPEC] (experiment/eval/eval_grid.hpp): fly a grid of start/target pairs instead of
   // one; `trials` then sets the trials per pair only if trials_given (else the GRIDSPEC's).
   std::optional<std::string> grid;
   bool trials_given = false;

@@ -2,7 +2,7 @@
 
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
-#include "experiment/eval_grid.hpp"
+#include "experiment/eval/eval_grid.hpp"
 
 namespace huauv {
 

@@ -82,7 +82,7 @@ void fields(V& v, const TrajectoryRow& r) {
   v("reward", r.reward, "", "reward of this step");
 }
 
-// /pairs of `huauv eval --grid`: one row per start/target pair flown (experiment/eval_grid.hpp).
+// /pairs of `huauv eval --grid`: one row per start/target pair flown (experiment/eval/eval_grid.hpp).
 struct GridPairRow {
   std::int32_t pair = 0;
   std::int32_t direction = 0;

@@ -17,6 +17,7 @@
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #define HUAUV_GEMM_AVX512 1
+#include "rl/gemm_tile.hpp"
 #endif
 
 namespace huauv::rl {
@@ -85,32 +86,6 @@ int block_size(int total, int max, int unit) {
   b = (b + unit - 1) / unit * unit;
   return std::min(b, max);
 }
-
-// In-register transpose of a 16 x 16 block: on return r[j] holds what was column j.
-inline void transpose16(__m512 r[16]) {
-  __m512 t[16], u[16], v[16];
-  for (int i = 0; i < 16; i += 2) {
-    t[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);      // a0 b0 a1 b1 | a4 b4 a5 b5 | ...
-    t[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);  // a2 b2 a3 b3 | ...
-  }
-  for (int i = 0; i < 16; i += 4) {
-    u[i] = _mm512_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));      // a0 b0 c0 d0 | a4..
-    u[i + 1] = _mm512_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));  // a1 b1 c1 d1 | ...
-    u[i + 2] = _mm512_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));
-    u[i + 3] = _mm512_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));
-  }
-  for (int h = 0; h < 16; h += 8)
-    for (int j = 0; j < 4; ++j) {
-      v[h + j] = _mm512_shuffle_f32x4(u[h + j], u[h + j + 4], 0x88);
-      v[h + j + 4] = _mm512_shuffle_f32x4(u[h + j], u[h + j + 4], 0xdd);
-    }
-  for (int j = 0; j < 8; ++j) {
-    r[j] = _mm512_shuffle_f32x4(v[j], v[j + 8], 0x88);
-    r[j + 8] = _mm512_shuffle_f32x4(v[j], v[j + 8], 0xdd);
-  }
-}
-
-inline __mmask16 lanes(int n) { return n >= 16 ? __mmask16(0xFFFF) : static_cast<__mmask16>((1u << n) - 1u); }
 
 // Transposing pack: `rows` (<= 16) contiguous source vectors src + i*ld, each read over kc
 // elements, written as dst[p*dst_ld + i] for p < kc, i < width (zero for i >= rows).
@@ -189,26 +164,7 @@ __attribute__((noinline)) void micro_kernel(int kc, const float* __restrict a,
       for (int v = 0; v < kMV; ++v) acc[v][j] = _mm512_fmadd_ps(av[v], bj, acc[v][j]);
     }
   }
-  if (mr == kMR && nr == kNR) {
-    for (int j = 0; j < kNR; ++j) {
-      float* cj = c + static_cast<std::size_t>(j) * ldc;
-      for (int v = 0; v < kMV; ++v) {
-        __m512 x = acc[v][j];
-        if (accumulate) x = _mm512_add_ps(x, _mm512_loadu_ps(cj + 16 * v));
-        _mm512_storeu_ps(cj + 16 * v, x);
-      }
-    }
-    return;
-  }
-  for (int j = 0; j < nr; ++j) {
-    float* cj = c + static_cast<std::size_t>(j) * ldc;
-    for (int v = 0; v < kMV; ++v) {
-      const __mmask16 mk = lanes(std::max(mr - 16 * v, 0));
-      __m512 x = acc[v][j];
-      if (accumulate) x = _mm512_add_ps(x, _mm512_maskz_loadu_ps(mk, cj + 16 * v));
-      _mm512_mask_storeu_ps(cj + 16 * v, mk, x);
-    }
-  }
+  store_tile<kMV, kNR>(acc, c, ldc, mr, nr, accumulate);
 }
 
 // M rows at a time, U independent accumulators per row (the FMA latency chain of a single

@@ -1,8 +1,8 @@
 // Dense matrix product for the networks: C = op(A) op(B) (+ C), column-major, no allocation.
 //
-// float: a packed, cache-blocked GEMM with an AVX-512 32x12 register micro-kernel (about 1.3x
-// Eigen 3.4's 48x4 kernel on this CPU, and its packing buffers live in a caller-owned
-// GemmScratch instead of being malloc'ed per product). Without AVX-512 it falls back to Eigen.
+// float: a packed, cache-blocked GEMM with an AVX-512 64x6 register micro-kernel (lib/rl/gemm.cpp;
+// its packing buffers live in a caller-owned GemmScratch instead of being malloc'ed per
+// product). Without AVX-512 it falls back to Eigen.
 // double: Eigen (used by the gradient-check tests only).
 //
 // Results are deterministic for a given binary and shape: the k-summation order depends only on

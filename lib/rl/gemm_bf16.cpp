@@ -17,6 +17,8 @@
 
 #if defined(__x86_64__) && defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512BF16__)
 #include <immintrin.h>
+
+#include "rl/gemm_tile.hpp"
 #define HUAUV_GEMM_BF16 1
 #endif
 
@@ -41,7 +43,6 @@ int block_size(int total, int max, int unit) {
   return imin(b, max);
 }
 
-inline __mmask16 lanes(int n) { return n >= 16 ? __mmask16(0xFFFF) : static_cast<__mmask16>((1u << n) - 1u); }
 
 // Lane i of the result: (bf16(e[i]) low, bf16(o[i]) high), i.e. one k pair of 16 rows.
 inline __m512i pair_up(__m512 e, __m512 o) {
@@ -50,31 +51,6 @@ inline __m512i pair_up(__m512 e, __m512 o) {
                                                             11, 27, 12, 28, 13, 29, 14, 30, 15, 31};
   const __m512i x = (__m512i)_mm512_cvtne2ps_pbh(o, e);  // BF16 elements 0..15: e, 16..31: o
   return _mm512_permutexvar_epi16(_mm512_load_si512(kInterleave), x);
-}
-
-// In-register transpose of a 16 x 16 block of 32-bit lanes: on return r[j] holds what was
-// column j (the fp32 kernel's, gemm.cpp; pure data moves).
-inline void transpose16(__m512 r[16]) {
-  __m512 t[16], u[16], v[16];
-  for (int i = 0; i < 16; i += 2) {
-    t[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
-    t[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);
-  }
-  for (int i = 0; i < 16; i += 4) {
-    u[i] = _mm512_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));
-    u[i + 1] = _mm512_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));
-    u[i + 2] = _mm512_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));
-    u[i + 3] = _mm512_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));
-  }
-  for (int h = 0; h < 16; h += 8)
-    for (int j = 0; j < 4; ++j) {
-      v[h + j] = _mm512_shuffle_f32x4(u[h + j], u[h + j + 4], 0x88);
-      v[h + j + 4] = _mm512_shuffle_f32x4(u[h + j], u[h + j + 4], 0xdd);
-    }
-  for (int j = 0; j < 8; ++j) {
-    r[j] = _mm512_shuffle_f32x4(v[j], v[j + 8], 0x88);
-    r[j + 8] = _mm512_shuffle_f32x4(v[j], v[j + 8], 0xdd);
-  }
 }
 
 // `rows` (<= 16) source vectors src + i*ld, contiguous along k over kc elements, written as
@@ -174,26 +150,7 @@ __attribute__((noinline)) void micro_kernel(int kq, const std::uint32_t* __restr
       for (int v = 0; v < kMV; ++v) acc[v][j] = _mm512_dpbf16_ps(acc[v][j], av[v], bj);
     }
   }
-  if (mr == kMR && nr == kNR) {
-    for (int j = 0; j < kNR; ++j) {
-      float* cj = c + static_cast<std::size_t>(j) * ldc;
-      for (int v = 0; v < kMV; ++v) {
-        __m512 x = acc[v][j];
-        if (accumulate) x = _mm512_add_ps(x, _mm512_loadu_ps(cj + 16 * v));
-        _mm512_storeu_ps(cj + 16 * v, x);
-      }
-    }
-    return;
-  }
-  for (int j = 0; j < nr; ++j) {
-    float* cj = c + static_cast<std::size_t>(j) * ldc;
-    for (int v = 0; v < kMV; ++v) {
-      const __mmask16 mk = lanes(imax(mr - 16 * v, 0));
-      __m512 x = acc[v][j];
-      if (accumulate) x = _mm512_add_ps(x, _mm512_maskz_loadu_ps(mk, cj + 16 * v));
-      _mm512_mask_storeu_ps(cj + 16 * v, mk, x);
-    }
-  }
+  store_tile<kMV, kNR>(acc, c, ldc, mr, nr, accumulate);
 }
 
 bool cpu_has_bf16() {

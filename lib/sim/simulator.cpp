@@ -28,8 +28,11 @@
 #include <vector>
 
 #include "common/rng.hpp"
+#include "sim/simulator_impl.hpp"
 
 namespace huauv {
+
+using sim_detail::ensure_ode_thread;
 
 namespace {
 
@@ -43,18 +46,6 @@ constexpr double kMaxAngularSpeed = 1000.0;  // rad/s
 constexpr double kMaxLinearSpeed = 1000.0;   // m/s
 
 std::once_flag g_ode_once;
-
-// ODE needs dInitODE2 once per process and per-thread data for every thread that calls it.
-// The built library has no TLS ("OU") support, so the per-thread call is a cheap no-op, but it is
-// made anyway (once per thread) so that a build with TLS also works.
-void ensure_ode_thread() {
-  std::call_once(g_ode_once, [] { dInitODE2(0); });
-  thread_local bool ready = false;
-  if (!ready) {
-    dAllocateODEDataForThread(dAllocateMaskAll);
-    ready = true;
-  }
-}
 
 // Stationary std of the discrete OU  x <- x + theta (mu - x) period + sigma N(0,1).
 double ou_stationary_std(double theta, double sigma, double period) {
@@ -70,129 +61,20 @@ long steps_per_period(double period, double dt) {
 
 }  // namespace
 
+void sim_detail::ensure_ode_thread() {
+  std::call_once(g_ode_once, [] { dInitODE2(0); });
+  thread_local bool ready = false;
+  if (!ready) {
+    dAllocateODEDataForThread(dAllocateMaskAll);
+    ready = true;
+  }
+}
+
 double VehicleState::yaw() const {
   const Quaternion& q = orientation;
   return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
                     1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
 }
-
-double RangeScan::min() const {
-  double m = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < count; ++i) m = std::min(m, range[i]);
-  return m;
-}
-
-struct Simulator::Impl {
-  // A static obstacle: its ODE geom and world AABB (cached once; statics never move).
-  struct Static {
-    dGeomID geom = nullptr;
-    double lo[3] = {0, 0, 0};
-    double hi[3] = {0, 0, 0};
-  };
-
-  dWorldID world = nullptr;
-  dSpaceID space = nullptr;  // holds the static geoms (destroyed with the space)
-  dBodyID body = nullptr;
-  dGeomID box = nullptr;     // vehicle collision box, attached to body, in no space
-  dThreadingImplementationID threading = nullptr;
-  std::vector<Static> statics;
-  std::array<dGeomID, kMaxBeams> rays{};
-  std::array<double, kMaxBeams> beam_cos{}, beam_sin{};
-  int beams = 0;
-  double bounding_radius = 0.0;  // of the vehicle box
-
-  // Motors.
-  double alpha_up = 0.0, alpha_down = 0.0;
-  Vector4 omega = Vector4::Zero();
-  std::array<Vector3, kNumRotors> rotor_pos{};
-  std::array<double, kNumRotors> rotor_dir{};
-
-  // Medium: the model's state, and the fluid each rotor sees this step (set by medium_stage).
-  MediumState medium;
-  std::array<Vector3, kNumRotors> rotor_fluid{};    // wind (air) or current (water), body axes
-  std::array<double, kNumRotors> rotor_thrust_factor{};
-  Vector6 hydro = Vector6::Zero();                  // body-axes medium wrench of this step
-
-  // Disturbances and noise.
-  Rng wind_rng, current_rng, sensor_rng;
-  Eigen::Vector2d wind = Eigen::Vector2d::Zero();
-  Vector3 current = Vector3::Zero();
-  long wind_steps = 1, current_steps = 1;
-  double wind_std0 = 0.0, current_std0 = 0.0;
-  long step_count = 0;
-
-  ~Impl() {
-    for (dGeomID r : rays)
-      if (r) dGeomDestroy(r);
-    if (box) dGeomDestroy(box);
-    if (space) dSpaceDestroy(space);  // cleanup mode on: destroys the static geoms
-    if (world) {
-      dWorldSetStepThreadingImplementation(world, nullptr, nullptr);
-      dWorldDestroy(world);  // destroys the body
-    }
-    if (threading) {
-      dThreadingImplementationShutdownProcessing(threading);
-      dThreadingFreeImplementation(threading);
-    }
-  }
-
-  void add_static(dGeomID g) {
-    Static s;
-    s.geom = g;
-    dReal aabb[6];
-    dGeomGetAABB(g, aabb);
-    constexpr double pad = 1e-9;
-    for (int a = 0; a < 3; ++a) {
-      s.lo[a] = aabb[2 * a] - pad;
-      s.hi[a] = aabb[2 * a + 1] + pad;
-    }
-    statics.push_back(s);
-  }
-
-  // Segment [0, tmax] of o + t d against an AABB; returns entry parameter or +inf.
-  static double slab_enter(const double o[3], const double d[3], const Static& s, double tmax) {
-    double t0 = 0.0, t1 = tmax;
-    for (int a = 0; a < 3; ++a) {
-      if (std::abs(d[a]) < 1e-300) {
-        if (o[a] < s.lo[a] || o[a] > s.hi[a]) return std::numeric_limits<double>::infinity();
-        continue;
-      }
-      const double inv = 1.0 / d[a];
-      double ta = (s.lo[a] - o[a]) * inv, tb = (s.hi[a] - o[a]) * inv;
-      if (ta > tb) std::swap(ta, tb);
-      t0 = std::max(t0, ta);
-      t1 = std::min(t1, tb);
-      if (t0 > t1) return std::numeric_limits<double>::infinity();
-    }
-    return t0;
-  }
-
-  // True when the vehicle box touches any static geom at the body's current pose.
-  bool check_contact(const dReal* p) const {
-    const double r2 = bounding_radius * bounding_radius;
-    for (const Static& s : statics) {
-      double d2 = 0.0;
-      for (int a = 0; a < 3; ++a) {
-        const double e = std::max({s.lo[a] - p[a], 0.0, p[a] - s.hi[a]});
-        d2 += e * e;
-      }
-      if (d2 > r2) continue;
-      dContactGeom cg;
-      if (dCollide(box, s.geom, 1, &cg, sizeof(dContactGeom)) > 0) return true;
-    }
-    return false;
-  }
-
-  void step_wind(const WindParams& w) {
-    for (int a = 0; a < 2; ++a)
-      wind[a] += w.theta * (w.mu - wind[a]) * w.period + w.sigma * wind_rng.normal();
-  }
-
-  void step_current(const CurrentParams& c) {
-    for (int a = 0; a < 3; ++a)
-      current[a] += c.theta * (c.velocity[a] - current[a]) * c.period + c.sigma * current_rng.normal();
-  }
-};
 
 Simulator::Simulator(const Scenario& scenario, const SimParams& sim, const VehicleParams& vehicle,
                      const MediumParams& medium, const WindParams& wind,
@@ -531,126 +413,6 @@ void Simulator::refresh_state() {
   state_.submerged_fraction = medium_model_->submerged_fraction(pn[2] - state_.surface);
   state_.wind = I.wind;
   state_.current = I.current;
-}
-
-SimSnapshot Simulator::snapshot() const {
-  const Impl& I = *impl_;
-  SimSnapshot s;
-  const dReal* p = dBodyGetPosition(I.body);
-  const dReal* q = dBodyGetQuaternion(I.body);
-  const dReal* R = dBodyGetRotation(I.body);
-  const dReal* v = dBodyGetLinearVel(I.body);
-  const dReal* w = dBodyGetAngularVel(I.body);
-  std::copy(p, p + 3, s.body_position.begin());
-  std::copy(q, q + 4, s.body_quaternion.begin());
-  std::copy(R, R + 12, s.body_rotation.begin());
-  std::copy(v, v + 3, s.body_linear_velocity.begin());
-  std::copy(w, w + 3, s.body_angular_velocity.begin());
-  s.rotor_speed = I.omega;
-  s.medium = I.medium;
-  s.wind = I.wind;
-  s.current = I.current;
-  s.wind_rng = I.wind_rng.state();
-  s.current_rng = I.current_rng.state();
-  s.sensor_rng = I.sensor_rng.state();
-  s.step_count = I.step_count;
-  s.contact = contact_;
-  s.state = state_;
-  s.wrench = wrench_;
-  return s;
-}
-
-void Simulator::restore(const SimSnapshot& s) {
-  ensure_ode_thread();
-  Impl& I = *impl_;
-  const auto& p = s.body_position;
-  dBodySetPosition(I.body, p[0], p[1], p[2]);
-  const dQuaternion q = {s.body_quaternion[0], s.body_quaternion[1], s.body_quaternion[2], s.body_quaternion[3]};
-  dBodySetQuaternion(I.body, q);  // also tells the collision box that the body moved
-  // dBodySetQuaternion re-normalises, which can change the last bit; put the stored values back
-  // into the body (ODE's getters return pointers to its storage).
-  std::copy(s.body_quaternion.begin(), s.body_quaternion.end(), const_cast<dReal*>(dBodyGetQuaternion(I.body)));
-  std::copy(s.body_rotation.begin(), s.body_rotation.end(), const_cast<dReal*>(dBodyGetRotation(I.body)));
-  const auto& v = s.body_linear_velocity;
-  const auto& w = s.body_angular_velocity;
-  dBodySetLinearVel(I.body, v[0], v[1], v[2]);
-  dBodySetAngularVel(I.body, w[0], w[1], w[2]);
-  dBodySetForce(I.body, 0.0, 0.0, 0.0);
-  dBodySetTorque(I.body, 0.0, 0.0, 0.0);
-  dBodyEnable(I.body);
-  I.omega = s.rotor_speed;
-  I.medium = s.medium;
-  I.wind = s.wind;
-  I.current = s.current;
-  I.wind_rng.set_state(s.wind_rng);
-  I.current_rng.set_state(s.current_rng);
-  I.sensor_rng.set_state(s.sensor_rng);
-  I.step_count = s.step_count;
-  contact_ = s.contact;
-  state_ = s.state;
-  wrench_ = s.wrench;
-}
-
-RangeScan Simulator::range_scan() {
-  ensure_ode_thread();
-  Impl& I = *impl_;
-  RangeScan scan;
-  scan.count = I.beams;
-  const dReal* p = dBodyGetPosition(I.body);
-  const dReal* qd = dBodyGetQuaternion(I.body);
-  const Matrix3 R = Quaternion(qd[0], qd[1], qd[2], qd[3]).toRotationMatrix();
-  const Vector3 o = Vector3(p[0], p[1], p[2]) + sensor_.mount_height * R.col(2);
-  // Per-medium sensor model, chosen by the mount point's height above the local surface (lidar
-  // in air, sonar in water).
-  const bool water = o.z() <= medium_model_->surface_height(o.x(), o.y(), state_.time);
-  const double range_max = water ? sensor_.range_max_water : sensor_.range_max;
-  const double noise = water ? sensor_.noise_std_water : sensor_.noise_std_air;
-  const double oa[3] = {o.x(), o.y(), o.z()};
-  const int ns = static_cast<int>(I.statics.size());
-  constexpr int kMaxStatics = 64;
-  constexpr int kMaxRayContacts = 4;
-
-  for (int i = 0; i < I.beams; ++i) {
-    const Vector3 d = I.beam_cos[i] * R.col(0) + I.beam_sin[i] * R.col(1);
-    const double da[3] = {d.x(), d.y(), d.z()};
-    // Broad phase: segment vs cached AABBs, sorted by entry distance.
-    int order[kMaxStatics];
-    double enter[kMaxStatics];
-    int n = 0;
-    for (int s = 0; s < ns && n < kMaxStatics; ++s) {
-      const double t = Impl::slab_enter(oa, da, I.statics[s], range_max);
-      if (t == std::numeric_limits<double>::infinity()) continue;
-      int j = n++;
-      while (j > 0 && enter[j - 1] > t) {
-        enter[j] = enter[j - 1];
-        order[j] = order[j - 1];
-        --j;
-      }
-      enter[j] = t;
-      order[j] = s;
-    }
-    double best = std::numeric_limits<double>::infinity();
-    if (n > 0) {
-      dGeomID ray = I.rays[i];
-      dGeomRaySetLength(ray, range_max);
-      dGeomRaySet(ray, oa[0], oa[1], oa[2], da[0], da[1], da[2]);
-      for (int j = 0; j < n && enter[j] <= best; ++j) {
-        dContactGeom cg[kMaxRayContacts];
-        const int nc = dCollide(ray, I.statics[order[j]].geom, kMaxRayContacts, cg, sizeof(dContactGeom));
-        for (int c = 0; c < nc; ++c) best = std::min(best, static_cast<double>(cg[c].depth));
-      }
-    }
-    double r;
-    if (!(best <= range_max)) {
-      r = sensor_.no_return;
-    } else {
-      r = best;
-      if (noise > 0.0) r = std::min(range_max, r + noise * I.sensor_rng.normal());
-      if (r < sensor_.range_min) r = 0.0;
-    }
-    scan.range[i] = r;
-  }
-  return scan;
 }
 
 }  // namespace huauv

@@ -91,7 +91,7 @@ class Simulator {
   // True when the vehicle's collision box touched a wall, the floor or a riser during any
   // physics step since the last reset.
   bool contact() const { return contact_; }
-  // The 20-beam range scan at the current pose (docs/model.md §3).
+  // The range scan (sensor.beams, up to kMaxBeams) at the current pose (docs/model.md §3).
   RangeScan range_scan();
   const MediumWrench& last_medium_wrench() const { return wrench_; }
 

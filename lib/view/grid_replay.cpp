@@ -9,8 +9,8 @@
 
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
-#include "experiment/eval.hpp"
-#include "experiment/policy_file.hpp"
+#include "experiment/eval/eval.hpp"
+#include "experiment/policy/policy_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -17,7 +17,7 @@ cluster: >-
   --mem={resources.mem_mb}
   --time={resources.runtime}
   --signal=B:TERM@{resources.slurm_signal_lead_s}
-# Names relative to this profile directory (a symlink to scripts/slurm_status.py). Snakemake
+# Names relative to this profile directory (a symlink to scripts/cluster/slurm_status.py). Snakemake
 # takes a path relative to the current directory instead when one exists there, so the names
 # are ones that do not appear elsewhere in the repository.
 cluster-status: slurm_status.py

@@ -1,1 +1,1 @@
-../../scripts/slurm_status.py
+../../scripts/cluster/slurm_status.py

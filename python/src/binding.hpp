@@ -37,7 +37,7 @@ PyConfig load_experiment(const py::object& config, const std::vector<ConfigOverr
 enum class Protocol { train, test };
 Protocol parse_protocol(const std::string& mode);
 
-// `huauv train`'s episode seed stream (lib/experiment/train.cpp, kEpisodeSeedStream).
+// `huauv train`'s episode seed stream (lib/experiment/train/train.cpp, kEpisodeSeedStream).
 constexpr std::uint64_t kTrainEpisodeSeedStream = 7;
 
 // One NavEnv with the Gymnasium episode bookkeeping. Episode k after seeding with S uses

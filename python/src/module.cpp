@@ -8,7 +8,7 @@
 
 #include "binding.hpp"
 #include "config/config.hpp"
-#include "experiment/eval.hpp"
+#include "experiment/eval/eval.hpp"
 #include "experiment/version.hpp"
 
 namespace huauv::py_binding {

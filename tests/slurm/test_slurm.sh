@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# profiles/slurm on a real one-node SLURM (scripts/slurm_local.sh): tests/slurm/Snakefile runs two
+# profiles/slurm on a real one-node SLURM (scripts/cluster/slurm_local.sh): tests/slurm/Snakefile runs two
 # independent jobs, a job longer than its 1-minute time limit, and a job that needs all three.
 # The long job must get SLURM's SIGTERM before its limit (--signal=B:TERM@lead), checkpoint,
 # fail, be resubmitted by restart-times, resume, and end with the result of an uninterrupted
@@ -31,7 +31,7 @@ cleanup() {
   # The quick workflows of a failed run first (Snakemake cancels its SLURM jobs on TERM).
   for p in ${p_local:-} ${p_slurm:-}; do kill -TERM "$p" 2>/dev/null && rc=1 || true; done
   for p in ${p_local:-} ${p_slurm:-}; do wait "$p" 2>/dev/null || true; done
-  "$REPO/scripts/slurm_local.sh" down "$CL" || rc=1
+  "$REPO/scripts/cluster/slurm_local.sh" down "$CL" || rc=1
   left=$(pgrep -f -- "$CL" || true)
   [ -z "$left" ] || { echo "test_slurm: FAIL: still running after down: $left"; rc=1; }
   left=$(pgrep -f -- "$W/" || true)
@@ -48,7 +48,7 @@ mkdir -p "$W/ref"
 $PY "$REPO/tests/slurm/counter.py" $STEPS 0 "$W/ref/ckpt.json" "$W/ref/events" "$W/ref/long.txt"
 
 t0=$SECONDS
-"$REPO/scripts/slurm_local.sh" up "$CL"
+"$REPO/scripts/cluster/slurm_local.sh" up "$CL"
 export SLURM_CONF=$CL/slurm.conf
 t_up=$((SECONDS - t0))
 
@@ -107,7 +107,7 @@ info=$(scontrol show job -o "$jp")
 for kv in "NumCPUs=1" "TimeLimit=00:01:00" "JobState=COMPLETED" "mem=200M"; do
   grep -q "$kv" <<<"$info" || fail "part job $jp lacks $kv: $info"
 done
-[ "$("$REPO/scripts/slurm_status.py" "$jp")" = success ] || fail "slurm_status.py $jp is not success"
+[ "$("$REPO/scripts/cluster/slurm_status.py" "$jp")" = success ] || fail "slurm_status.py $jp is not success"
 
 # The quick Table II through SLURM: every training and eval ran as a job of this cluster, the
 # trainings with the resources of configs/sweeps/table2_quick.yaml, and the report equals the

@@ -1,11 +1,11 @@
 // The page of `huauv view` (docs/viewer.md): a 3-D replay of eval files, the success map of
 // grid files and the curves of training logs. State for tests: window.huauvView.
 import * as THREE from "three";
-import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { decodeData, row } from "./decode.js";
 import * as G from "./geometry.js";
 import { drawCurves } from "./curves.js";
-import { CSS } from "./style.js";
+import { layout } from "./layout.js";
+import { V, buildMarkers, buildTank, buildVehicle, clearLayer, initThree, layer, setWaterTime } from "./scene.js";
 
 const t0 = performance.now();
 const $ = (id) => document.getElementById(id);
@@ -16,199 +16,9 @@ const el = (tag, attrs = {}, text = "") => {
   return e;
 };
 const fmt = (x, d = 1) => (x === null || x === undefined || Number.isNaN(x) ? "-" : Number(x).toFixed(d));
-const BG = 0x10141c;
 
 const api = { ready: false, error: null };
 window.huauvView = api;
-
-function layout() {
-  const style = el("style");
-  style.textContent = CSS;
-  document.head.appendChild(style);
-  document.body.innerHTML = `
-<div id="app">
-  <div id="side">
-    <header><h1>huauv view</h1><select id="file"></select></header>
-    <div id="info"></div>
-    <div id="filters"></div>
-    <div id="toggles">
-      <label><input type="checkbox" id="overlay" checked> all trials</label>
-      <label><input type="checkbox" id="follow"> follow</label>
-      <label><input type="checkbox" id="beams" checked> beams</label>
-      <label title="the vehicle is 0.47 m across: drawn 3 times its size unless unchecked"><input type="checkbox" id="big" checked> vehicle ×3</label>
-      <select id="direction" style="display:none"></select>
-    </div>
-    <div id="list"></div>
-  </div>
-  <div id="view"><div id="hud"></div><div id="legend"></div><canvas id="curves"></canvas></div>
-  <div id="bar">
-    <button id="back" title="step back (,)">&#9664;&#9646;</button>
-    <button id="play" title="play / pause (space)">&#9654;</button>
-    <button id="fwd" title="step forward (.)">&#9646;&#9654;</button>
-    <select id="speed" title="speed">${[0.25, 0.5, 1, 2, 4, 8, 16].map((s) => `<option value="${s}"${s === 4 ? " selected" : ""}>${s}x</option>`).join("")}</select>
-    <input type="range" id="slider" min="0" max="0" value="0" step="1">
-    <span id="steplabel"></span>
-  </div>
-</div>`;
-}
-
-// ---------------------------------------------------------------- scene
-let renderer, scene, camera, controls;
-const layers = {}; // name -> THREE.Group
-function layer(name) {
-  if (!layers[name]) { layers[name] = new THREE.Group(); layers[name].name = name; scene.add(layers[name]); }
-  return layers[name];
-}
-function clearLayer(name) {
-  const g = layer(name);
-  for (const c of [...g.children]) {
-    g.remove(c);
-    c.traverse((o) => { o.geometry?.dispose(); o.material?.dispose?.(); });
-  }
-  return g;
-}
-
-function initThree() {
-  const view = $("view");
-  renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio || 1);
-  renderer.setClearColor(BG);
-  view.prepend(renderer.domElement);
-  scene = new THREE.Scene();
-  camera = new THREE.PerspectiveCamera(50, 1, 0.05, 200);
-  camera.up.set(0, 0, 1); // ENU: z up, as the files
-  controls = new OrbitControls(camera, renderer.domElement);
-  controls.enableDamping = false;
-  scene.add(new THREE.AmbientLight(0xffffff, 0.9));
-  const sun = new THREE.DirectionalLight(0xffffff, 1.6);
-  sun.position.set(4, -6, 10);
-  scene.add(sun);
-  resize();
-  window.addEventListener("resize", resize);
-}
-
-function resize() {
-  const v = $("view");
-  const w = v.clientWidth, h = v.clientHeight;
-  renderer.setSize(w, h);
-  camera.aspect = w / Math.max(1, h);
-  camera.updateProjectionMatrix();
-  if (S.file?.kind === "train") showCurves();
-}
-
-let water = null; // the surface mesh, its rest positions, the waves
-function buildTank(sc) {
-  const g = clearLayer("tank");
-  const hw = sc.tank_half_width, th = sc.wall_thickness;
-  const floorMat = new THREE.MeshStandardMaterial({ color: 0x4c566a, roughness: 0.9 });
-  const floor = new THREE.Mesh(new THREE.BoxGeometry(2 * (hw + th), 2 * (hw + th), 0.1), floorMat);
-  floor.position.set(0, 0, sc.floor_z - 0.05);
-  g.add(floor);
-  const grid = new THREE.GridHelper(2 * hw, Math.round(2 * hw), 0x6b778c, 0x56627a);
-  grid.rotation.x = Math.PI / 2;
-  grid.position.z = sc.floor_z + 0.005;
-  g.add(grid);
-  // Walls: faint faces and their edges, so that the flights inside stay visible.
-  const zlo = sc.floor_z, zhi = sc.wall_z_max, hz = zhi - zlo;
-  const wallMat = new THREE.MeshStandardMaterial({ color: 0x8fa1b3, transparent: true, opacity: 0.07, depthWrite: false, side: THREE.DoubleSide });
-  const edgeMat = new THREE.LineBasicMaterial({ color: 0x6b778c });
-  for (const [x, y, sx, sy] of [[hw + th / 2, 0, th, 2 * hw + 2 * th], [-hw - th / 2, 0, th, 2 * hw + 2 * th],
-                                [0, hw + th / 2, 2 * hw, th], [0, -hw - th / 2, 2 * hw, th]]) {
-    const geo = new THREE.BoxGeometry(sx, sy, hz);
-    const m = new THREE.Mesh(geo, wallMat);
-    m.position.set(x, y, zlo + hz / 2);
-    g.add(m);
-    const e = new THREE.LineSegments(new THREE.EdgesGeometry(geo), edgeMat);
-    e.position.copy(m.position);
-    g.add(e);
-  }
-  // The ceiling: no geometry in the simulator, an episode ends above it: a dashed outline.
-  const c = sc.ceiling_z;
-  const ceil = new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(
-    [[-hw, -hw], [hw, -hw], [hw, hw], [-hw, hw]].map(([x, y]) => new THREE.Vector3(x, y, c))),
-    new THREE.LineDashedMaterial({ color: 0x5e81ac, dashSize: 0.3, gapSize: 0.2 }));
-  ceil.computeLineDistances();
-  g.add(ceil);
-  const riserMat = new THREE.MeshStandardMaterial({ color: 0xb48ead, roughness: 0.6 });
-  for (const [x, y, r, z0, z1] of sc.risers) {
-    const m = new THREE.Mesh(new THREE.CylinderGeometry(r, r, z1 - z0, 32), riserMat);
-    m.rotation.x = Math.PI / 2; // three's cylinders run along y
-    m.position.set(x, y, (z0 + z1) / 2);
-    g.add(m);
-  }
-  const wgeo = new THREE.PlaneGeometry(2 * hw, 2 * hw, 48, 48);
-  const wmat = new THREE.MeshStandardMaterial({ color: 0x2e6fd8, transparent: true, opacity: 0.22, depthWrite: false, side: THREE.DoubleSide, roughness: 0.3 });
-  const wm = new THREE.Mesh(wgeo, wmat);
-  g.add(wm);
-  water = { mesh: wm, rest: Float32Array.from(wgeo.attributes.position.array), waves: sc.waves, t: null };
-  setWaterTime(0);
-}
-
-function setWaterTime(t) {
-  if (!water || !(water.waves?.amplitude > 0) || water.t === t) return;
-  water.t = t;
-  const p = water.mesh.geometry.attributes.position;
-  for (let i = 0; i < p.count; i++) p.array[3 * i + 2] = G.waveHeight(water.waves, water.rest[3 * i], water.rest[3 * i + 1], t);
-  p.needsUpdate = true;
-  water.mesh.geometry.computeVertexNormals();
-}
-
-function marker(pos, color, radius) {
-  const m = new THREE.Mesh(new THREE.SphereGeometry(radius, 24, 16), new THREE.MeshStandardMaterial({ color, emissive: color, emissiveIntensity: 0.5 }));
-  m.position.set(pos[0], pos[1], pos[2]);
-  return m;
-}
-
-function buildMarkers(start, target, sc) {
-  const g = clearLayer("markers");
-  g.add(marker(start, 0x3fbf6f, 0.12));
-  const t = marker(target, 0xff3b3b, Math.max(0.15, sc.arrival_radius));
-  t.name = "target";
-  g.add(t);
-}
-
-let vehicle = null;
-function buildVehicle(sc) {
-  const g = clearLayer("vehicle");
-  const v = new THREE.Group();
-  const [bx, by, bz] = sc.collision_box;
-  const dark = new THREE.MeshStandardMaterial({ color: 0xe5e9f0, roughness: 0.5 });
-  v.add(new THREE.Mesh(new THREE.BoxGeometry(bx * 0.35, by * 0.35, bz), dark));
-  for (const [x, y, z, dir] of sc.rotors) {
-    // an arm from the centre to the rotor, the rotor as a disc coloured by its spin
-    const len = Math.hypot(x, y);
-    const arm = new THREE.Mesh(new THREE.BoxGeometry(len, 0.03, 0.02), dark);
-    arm.position.set(x / 2, y / 2, z / 2);
-    arm.rotation.z = Math.atan2(y, x);
-    v.add(arm);
-    const disc = new THREE.Mesh(new THREE.CylinderGeometry(0.1, 0.1, 0.01, 24),
-      new THREE.MeshStandardMaterial({ color: dir > 0 ? 0x88c0d0 : 0xd08770, transparent: true, opacity: 0.8 }));
-    disc.rotation.x = Math.PI / 2;
-    disc.position.set(x, y, z);
-    v.add(disc);
-  }
-  // the nose (body +x, forward)
-  const nose = new THREE.Mesh(new THREE.ConeGeometry(0.05, 0.18, 12), new THREE.MeshStandardMaterial({ color: 0xff5050 }));
-  nose.rotation.z = -Math.PI / 2;
-  nose.position.set(0.17, 0, 0);
-  v.add(nose);
-  v.scale.setScalar(S.bigVehicle ? 3 : 1);
-  g.add(v);
-  vehicle = v;
-  const beams = clearLayer("beams");
-  const n = sc.sensor.beams;
-  const lg = new THREE.BufferGeometry();
-  lg.setAttribute("position", new THREE.BufferAttribute(new Float32Array(n * 6), 3));
-  lg.setAttribute("color", new THREE.BufferAttribute(new Float32Array(n * 6), 3));
-  const lines = new THREE.LineSegments(lg, new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.85 }));
-  lines.frustumCulled = false;
-  const pg = new THREE.BufferGeometry();
-  pg.setAttribute("position", new THREE.BufferAttribute(new Float32Array(n * 3), 3));
-  const pts = new THREE.Points(pg, new THREE.PointsMaterial({ color: 0xffe066, size: 6, sizeAttenuation: false }));
-  pts.frustumCulled = false;
-  beams.add(lines, pts);
-  S.beamObjs = { lines, pts };
-}
 
 // ---------------------------------------------------------------- state
 const S = {
@@ -247,17 +57,18 @@ function selectFile(i) {
   S.gridIdx = f.kind === "grid" ? i : -1;
   $("file").value = String(i);
   $("curves").style.display = f.kind === "train" ? "block" : "none";
-  renderer.domElement.style.display = f.kind === "train" ? "none" : "block";
+  V.renderer.domElement.style.display = f.kind === "train" ? "none" : "block";
   $("direction").style.display = f.kind === "grid" ? "" : "none";
   $("hud").style.display = f.kind === "train" ? "none" : "";
   $("bar").style.visibility = f.kind === "train" ? "hidden" : "visible";
   if (f.kind === "train") { clearLayer("paths"); clearLayer("cells"); renderInfo(); showCurves(); renderList(); return; }
   buildTank(f.scene);
-  buildVehicle(f.scene);
+  buildVehicle(f.scene, S.bigVehicle);
+  S.beamObjs = V.beamObjs;
   const hw = f.scene.tank_half_width;
-  camera.position.set(1.25 * hw, -2.55 * hw, 1.75 * hw);
-  controls.target.set(0, 0, -0.3);
-  controls.update();
+  V.camera.position.set(1.25 * hw, -2.55 * hw, 1.75 * hw);
+  V.controls.target.set(0, 0, -0.3);
+  V.controls.update();
   if (f.kind === "eval") {
     buildMarkers(f.scene.start, f.scene.target, f.scene);
     clearLayer("cells");
@@ -346,8 +157,8 @@ function setStep(k) {
   let hud = "";
   if (!run) {
     const p = f.kind === "grid" && S.pair >= 0 ? row(f.grid.pairs.start, S.pair) : f.scene.start;
-    vehicle.position.set(p[0], p[1], p[2]);
-    vehicle.quaternion.setFromAxisAngle(new THREE.Vector3(0, 0, 1), f.scene.start_yaw || 0);
+    V.vehicle.position.set(p[0], p[1], p[2]);
+    V.vehicle.quaternion.setFromAxisAngle(new THREE.Vector3(0, 0, 1), f.scene.start_yaw || 0);
     S.vehicleRow = -1;
     S.beamObjs.lines.visible = S.beamObjs.pts.visible = false;
     hud = f.kind === "eval" ? "no trajectories in this file\n(written with --no-trajectories):\noutcomes only" : "";
@@ -366,13 +177,13 @@ function setStep(k) {
       px += a * (P[3 * r2] - px); py += a * (P[3 * r2 + 1] - py); pz += a * (P[3 * r2 + 2] - pz);
       q.slerp(new THREE.Quaternion(Q[4 * r2 + 1], Q[4 * r2 + 2], Q[4 * r2 + 3], Q[4 * r2]), a);
     }
-    const before = vehicle.position.clone();
-    vehicle.position.set(px, py, pz);
-    vehicle.quaternion.copy(q);
+    const before = V.vehicle.position.clone();
+    V.vehicle.position.set(px, py, pz);
+    V.vehicle.quaternion.copy(q);
     if (S.follow) {
-      const d = vehicle.position.clone().sub(before);
-      camera.position.add(d);
-      controls.target.add(d);
+      const d = V.vehicle.position.clone().sub(before);
+      V.camera.position.add(d);
+      V.controls.target.add(d);
     }
     updateBeams(f, r);
     setWaterTime(tr.time[r]);
@@ -627,9 +438,9 @@ function wire() {
   $("file").innerHTML = S.data.files.map((f, i) => `<option value="${i}">${f.name} (${f.kind})</option>`).join("");
   $("file").onchange = (e) => selectFile(Number(e.target.value));
   $("overlay").onchange = (e) => { S.overlay = e.target.checked; updatePathVisibility(); };
-  $("follow").onchange = (e) => { S.follow = e.target.checked; if (S.follow) { controls.target.copy(vehicle.position); controls.update(); } };
+  $("follow").onchange = (e) => { S.follow = e.target.checked; if (S.follow) { V.controls.target.copy(V.vehicle.position); V.controls.update(); } };
   $("beams").onchange = (e) => { S.showBeams = e.target.checked; setStep(S.step); };
-  $("big").onchange = (e) => { S.bigVehicle = e.target.checked; vehicle.scale.setScalar(S.bigVehicle ? 3 : 1); };
+  $("big").onchange = (e) => { S.bigVehicle = e.target.checked; V.vehicle.scale.setScalar(S.bigVehicle ? 3 : 1); };
   $("direction").onchange = (e) => {
     const d = gridFile().grid.directions.split(",")[Number(e.target.value)];
     S.direction = d === "water_air" ? 1 : 0;
@@ -648,12 +459,12 @@ function wire() {
   });
   // A click (not a drag) on a grid cell selects its pair.
   let down = null;
-  renderer.domElement.addEventListener("pointerdown", (e) => { down = [e.clientX, e.clientY]; });
-  renderer.domElement.addEventListener("pointerup", (e) => {
+  V.renderer.domElement.addEventListener("pointerdown", (e) => { down = [e.clientX, e.clientY]; });
+  V.renderer.domElement.addEventListener("pointerup", (e) => {
     if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || !gridFile()) return;
-    const r = renderer.domElement.getBoundingClientRect();
+    const r = V.renderer.domElement.getBoundingClientRect();
     const ray = new THREE.Raycaster();
-    ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
+    ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), V.camera);
     const hit = ray.intersectObjects(S.cellObjs.filter((m) => m.visible))[0];
     if (hit) selectPair(hit.object.userData.pair);
   });
@@ -680,9 +491,9 @@ function frame(now) {
     if (k >= maxStep()) { S.playing = false; setStep(maxStep()); } else setStep(k);
   }
   if (S.file && S.file.kind !== "train") {
-    if (!S.file.trajectory && water?.waves?.amplitude > 0) setWaterTime(now / 1000);
-    controls.update();
-    renderer.render(scene, camera);
+    if (!S.file.trajectory && V.water?.waves?.amplitude > 0) setWaterTime(now / 1000);
+    V.controls.update();
+    V.renderer.render(V.scene, V.camera);
   }
   requestAnimationFrame(frame);
 }
@@ -699,11 +510,11 @@ function state() {
       pathsVisible: (S.pathObjs || []).filter((l) => l && l.visible).length,
     });
   }
-  st.cameraTarget = controls ? [controls.target.x, controls.target.y, controls.target.z] : null;
-  st.waves = water?.waves?.amplitude ?? 0;
-  st.surfaceTime = water?.t ?? null;
-  st.vehicle = vehicle ? [vehicle.position.x, vehicle.position.y, vehicle.position.z] : null;
-  st.quaternion = vehicle ? [vehicle.quaternion.w, vehicle.quaternion.x, vehicle.quaternion.y, vehicle.quaternion.z] : null;
+  st.cameraTarget = V.controls ? [V.controls.target.x, V.controls.target.y, V.controls.target.z] : null;
+  st.waves = V.water?.waves?.amplitude ?? 0;
+  st.surfaceTime = V.water?.t ?? null;
+  st.vehicle = V.vehicle ? [V.vehicle.position.x, V.vehicle.position.y, V.vehicle.position.z] : null;
+  st.quaternion = V.vehicle ? [V.vehicle.quaternion.w, V.vehicle.quaternion.x, V.vehicle.quaternion.y, V.vehicle.quaternion.z] : null;
   const g = gridFile();
   if (g) {
     const byDir = {};
@@ -722,9 +533,9 @@ function state() {
 }
 
 function project(p) {
-  camera.updateMatrixWorld();
-  const v = new THREE.Vector3(p[0], p[1], p[2]).project(camera);
-  const r = renderer.domElement.getBoundingClientRect();
+  V.camera.updateMatrixWorld();
+  const v = new THREE.Vector3(p[0], p[1], p[2]).project(V.camera);
+  const r = V.renderer.domElement.getBoundingClientRect();
   return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height, v.z];
 }
 
@@ -742,7 +553,7 @@ function expose() {
     setFollow: (on) => { $("follow").checked = on; $("follow").onchange({ target: { checked: on } }); },
     setLayer: (name, on) => { layer(name).visible = on; },
     // camera placement for screenshots: from `eye` looking at `at`
-    lookAt: (eye, at) => { camera.position.set(...eye); controls.target.set(...at); controls.update(); },
+    lookAt: (eye, at) => { V.camera.position.set(...eye); V.controls.target.set(...at); V.controls.update(); },
     // the point of trial i's path at step k, from the embedded data
     pathPoint: (i, k) => {
       const run = runOf(S.file, i);
@@ -750,7 +561,7 @@ function expose() {
       return row(S.file.trajectory.position, r);
     },
     cellCentre: (i) => { const m = S.cellObjs[i]; return [m.position.x, m.position.y, m.position.z]; },
-    renderNow: () => { controls.update(); renderer.render(scene, camera); },
+    renderNow: () => { V.controls.update(); V.renderer.render(V.scene, V.camera); },
   });
 }
 
@@ -763,7 +574,7 @@ function main() {
     for (const f of S.data.files) {
       if (f.kind === "eval" && f.trajectory) f.runByTrial = new Map(f.trajectory.runs.map(([t, s, n]) => [t, [s, n]]));
     }
-    initThree();
+    initThree(() => { if (S.file?.kind === "train") showCurves(); });
     wire();
     legend();
     selectFile(0);

@@ -197,7 +197,7 @@ def expand(spec_path, bin_, seeds=None):
             "figures": spec.get("figures"), "trials": trials, "eval_seed": eval_seed, "tests": tests,
             "reuse": []}
     if plan["figures"] not in (None, "table2"):
-        raise SpecError(f"{where}: figures must be table2 (scripts/plot_figures.py) or left out")
+        raise SpecError(f"{where}: figures must be table2 (scripts/publish/plot_figures.py) or left out")
 
     def add_config(cid, exp, sets, trained, w):
         try:
@@ -385,7 +385,7 @@ def write_done(run_dir, extra=None):
 def training_identity(d):
     """A resolved config (a dict) as the training it describes: without the keys a training does
     not depend on, as `huauv train --resume` compares them (config_identity in
-    lib/experiment/train.cpp), but with train.episodes kept (a shorter run is not the same run)."""
+    lib/experiment/train/train.cpp), but with train.episodes kept (a shorter run is not the same run)."""
     d = json.loads(json.dumps(d))
     d.get("train", {}).pop("keep_checkpoints_every", None)  # an output option (docs/usage.md)
     d.get("scenario", {}).pop("tests", None)  # labels of poses; start and target stay

@@ -1,0 +1,314 @@
+#include "experiment/policy/policy_file.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "env/nav_env.hpp"
+#include "experiment/train/checkpoint.hpp"
+#include "experiment/commands.hpp"
+#include "experiment/train/train.hpp"
+#include "experiment/version.hpp"
+#include "io/atomic_file.hpp"
+#include "rl/serialize.hpp"
+
+namespace huauv {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kMagic[8] = {'H', 'U', 'A', 'U', 'V', 'P', 'O', 'L'};
+constexpr char kCheckpointMagic[8] = {'H', 'U', 'A', 'U', 'V', 'C', 'K', 'P'};
+// The observation and action NavEnv has (docs/model.md §3-§5, env/nav_env.cpp update_observation
+// and the velocity-command bridge). Raw values, no normalisation. A file whose layout text
+// differs was written for another interface and is refused.
+constexpr const char* kObservationLayout =
+    "range[0..19] m (beam order fov_min..fov_max, 0 past sensor.beams), prev_action[20..22], "
+    "heading_error[23] rad, elevation[24] rad, distance[25] m";
+constexpr const char* kActionLayout =
+    "[-1,1]^3: forward speed (a0+1)/2 task.v_max, vertical speed a1 task.vz_max, yaw change a2 task.yaw_max";
+constexpr std::uint8_t kNormalisationNone = 0;
+
+const char* head_name(Method m) { return m == Method::sac ? "tanh(mean): outputs [mean, log_std]" : "identity"; }
+
+std::uint8_t activation_code(rl::Activation a) { return static_cast<std::uint8_t>(a); }
+rl::Activation activation_from(std::uint8_t c, const std::string& path) {
+  if (c > static_cast<std::uint8_t>(rl::Activation::tanh))
+    throw FormatError(path + ": unknown activation code " + std::to_string(c));
+  return static_cast<rl::Activation>(c);
+}
+
+std::string sizes_text(const std::vector<int>& s) {
+  std::string t;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i) t += '-';
+    t += std::to_string(s[i]);
+  }
+  return t;
+}
+
+// Shortest text that reads back to x, as in messages about config keys.
+std::string num(double x) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
+std::string list_text(const std::vector<int>& v) {
+  std::string t = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) t += ", ";
+    t += std::to_string(v[i]);
+  }
+  return t + "]";
+}
+
+Method method_from(const std::string& name, const std::string& path) {
+  if (name == "ddpg") return Method::ddpg;
+  if (name == "sac") return Method::sac;
+  if (name == "td3") return Method::td3;
+  throw FormatError(path + ": policy method '" + name + "' (expected ddpg, sac or td3)");
+}
+
+std::vector<std::uint8_t> read_bytes(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw FormatError(path + ": policy file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError(path + ": cannot open policy file");
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// RUN/checkpoint.bin or RUN/checkpoints/epNNNNN.bin: the part of the path that names the run.
+std::string source_name(const std::string& checkpoint) {
+  const fs::path p(checkpoint);
+  const fs::path dir = p.parent_path();
+  if (dir.filename() == "checkpoints") return (dir.parent_path().filename() / "checkpoints" / p.filename()).string();
+  return (dir.filename() / p.filename()).string();
+}
+
+std::string default_config_path(const std::string& checkpoint) {
+  const fs::path dir = fs::path(checkpoint).parent_path();
+  if (dir.filename() == "checkpoints") return (dir.parent_path() / "config.yaml").string();
+  return (dir / "config.yaml").string();
+}
+
+struct InterfaceKey {
+  std::string key;
+  std::function<std::string(const ExperimentConfig&)> value;
+};
+
+const std::vector<InterfaceKey>& interface_keys() {
+  static const std::vector<InterfaceKey> keys = {
+      {"method", [](const ExperimentConfig& c) { return std::string(method_name(c.method)); }},
+      {"agent.actor_hidden",
+       [](const ExperimentConfig& c) { return list_text(c.agent.actor_hidden); }},
+      {"sensor.beams", [](const ExperimentConfig& c) { return std::to_string(c.sensor.beams); }},
+      {"sensor.fov_min_deg", [](const ExperimentConfig& c) { return num(c.sensor.fov_min_deg); }},
+      {"sensor.fov_max_deg", [](const ExperimentConfig& c) { return num(c.sensor.fov_max_deg); }},
+      {"sensor.range_min", [](const ExperimentConfig& c) { return num(c.sensor.range_min); }},
+      {"sensor.range_max", [](const ExperimentConfig& c) { return num(c.sensor.range_max); }},
+      {"sensor.range_max_water", [](const ExperimentConfig& c) { return num(c.sensor.range_max_water); }},
+      {"sensor.no_return", [](const ExperimentConfig& c) { return num(c.sensor.no_return); }},
+      {"task.step_duration", [](const ExperimentConfig& c) { return num(c.task.step_duration); }},
+      {"task.v_max", [](const ExperimentConfig& c) { return num(c.task.v_max); }},
+      {"task.vz_max", [](const ExperimentConfig& c) { return num(c.task.vz_max); }},
+      {"task.yaw_max", [](const ExperimentConfig& c) { return num(c.task.yaw_max); }},
+  };
+  return keys;
+}
+
+}  // namespace
+
+void save_policy_file(const std::string& path, const PolicyFile& pf) {
+  const rl::Mlp<float>& net = pf.policy.actor();
+  ByteWriter p;
+  p.put_string(rl::method_name(pf.policy.method()));
+  p.put_string(pf.config_yaml);
+  p.put(pf.provenance.train_seed);
+  p.put(static_cast<std::int32_t>(pf.provenance.episodes));
+  p.put_string(pf.provenance.train_version);
+  p.put_string(pf.provenance.export_version);
+  p.put_string(pf.provenance.source);
+  p.put(pf.provenance.alpha);
+  p.put(static_cast<std::uint32_t>(pf.policy.obs_dim()));
+  p.put(static_cast<std::uint32_t>(pf.policy.act_dim()));
+  p.put_string(kObservationLayout);
+  p.put(kNormalisationNone);
+  p.put_string(kActionLayout);
+  p.put_string(head_name(pf.policy.method()));
+  std::vector<std::int32_t> sizes(net.sizes().begin(), net.sizes().end());
+  p.put_vector(sizes);
+  p.put(activation_code(net.activation(0)));
+  p.put(activation_code(net.activation(net.num_layers() - 1)));
+  p.put_array(net.params(), net.num_params());
+  ByteWriter f;
+  f.put_bytes(kMagic, 8);
+  f.put(kPolicyFormat);
+  f.put<std::uint64_t>(p.size());
+  f.put_bytes(p.data(), p.size());
+  f.put(fnv1a64(p.data(), p.size()));
+  const auto& b = f.bytes();
+  io::write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(b.data()), b.size()));
+}
+
+PolicyFile load_policy_file(const std::string& path) {
+  const auto bytes = read_bytes(path);
+  ByteReader r(bytes);
+  char magic[8];
+  if (r.remaining() < 8) throw FormatError(path + ": not a huauv policy file (" + std::to_string(r.remaining()) + " bytes)");
+  r.get_bytes(magic, 8, "magic");
+  if (std::memcmp(magic, kCheckpointMagic, 8) == 0)
+    throw FormatError(path + ": a huauv training checkpoint, not a policy file (use --checkpoint, or "
+                             "`huauv export-policy` to make a policy file from it)");
+  if (std::memcmp(magic, kMagic, 8) != 0) throw FormatError(path + ": not a huauv policy file (bad magic)");
+  if (r.remaining() < sizeof(std::uint32_t) + sizeof(std::uint64_t))
+    throw FormatError(path + ": policy file truncated in its header");
+  const auto format = r.get<std::uint32_t>("format version");
+  if (format != kPolicyFormat)
+    throw FormatError(path + ": policy format version " + std::to_string(format) + ", this huauv reads version " +
+                      std::to_string(kPolicyFormat) + " (docs/policy_format.md)");
+  const auto len = r.get<std::uint64_t>("payload length");
+  if (len + sizeof(std::uint64_t) != r.remaining())
+    throw FormatError(path + ": policy file truncated or padded (payload claims " + std::to_string(len) + " bytes, " +
+                      std::to_string(r.remaining()) + " remain including the checksum)");
+  ByteReader pr = r.sub(static_cast<std::size_t>(len), "payload");
+  if (r.get<std::uint64_t>("checksum") != fnv1a64(pr.current(), static_cast<std::size_t>(len)))
+    throw FormatError(path + ": policy file checksum mismatch (corrupt file)");
+
+  try {
+    const Method m = method_from(pr.get_string("method", 16), path);
+    std::string config_yaml = pr.get_string("config", 1 << 24);
+    PolicyProvenance prov;
+    prov.train_seed = pr.get<std::uint64_t>("train_seed");
+    prov.episodes = pr.get<std::int32_t>("episodes");
+    prov.train_version = pr.get_string("train_version");
+    prov.export_version = pr.get_string("export_version");
+    prov.source = pr.get_string("source");
+    prov.alpha = pr.get<double>("alpha");
+    const auto obs_dim = pr.get<std::uint32_t>("obs_dim");
+    const auto act_dim = pr.get<std::uint32_t>("act_dim");
+    const std::string obs_layout = pr.get_string("observation layout");
+    const auto norm = pr.get<std::uint8_t>("normalisation");
+    const std::string act_layout = pr.get_string("action layout");
+    const std::string head = pr.get_string("action head");
+    if (obs_dim != kObsDim || act_dim != kActDim || obs_layout != kObservationLayout || act_layout != kActionLayout)
+      throw FormatError(path + ": written for an observation of " + std::to_string(obs_dim) + " and an action of " +
+                        std::to_string(act_dim) + " (" + obs_layout + "; " + act_layout + "); this huauv has " +
+                        std::to_string(kObsDim) + " and " + std::to_string(kActDim) + " (" + kObservationLayout + "; " +
+                        kActionLayout + ")");
+    if (norm != kNormalisationNone)
+      throw FormatError(path + ": observation normalisation " + std::to_string(norm) + " (this huauv has none, 0)");
+    if (head != head_name(m))
+      throw FormatError(path + ": action head '" + head + "' for " + rl::method_name(m) + " (expected '" +
+                        head_name(m) + "')");
+    const auto sizes32 = pr.get_vector<std::int32_t>("actor sizes", 64);
+    const rl::Activation hidden = activation_from(pr.get<std::uint8_t>("hidden activation"), path);
+    const rl::Activation output = activation_from(pr.get<std::uint8_t>("output activation"), path);
+    const std::vector<int> sizes(sizes32.begin(), sizes32.end());
+
+    // The embedded config must build exactly this network.
+    ExperimentConfig cfg;
+    try {
+      cfg = parse_stored_config(config_yaml, path + " (embedded config)");
+    } catch (const ConfigError& e) {
+      throw FormatError(std::string(e.what()));
+    }
+    if (cfg.method != m)
+      throw FormatError(path + ": the network is a " + rl::method_name(m) + " actor but the embedded config has method " +
+                        method_name(cfg.method));
+    const rl::ActorShape want = rl::actor_shape(m, cfg.agent, kObsDim, kActDim);
+    if (sizes != want.sizes || (sizes.size() > 2 && hidden != want.hidden) || output != want.output)
+      throw FormatError(path + ": actor network " + sizes_text(sizes) + " does not have the shape " +
+                        sizes_text(want.sizes) + " that the embedded config (agent.actor_hidden, observation " +
+                        std::to_string(kObsDim) + ", action " + std::to_string(kActDim) + ") builds");
+    rl::Mlp<float> net(sizes, hidden, output);
+    pr.get_array(net.params(), net.num_params(), "actor weights");
+    if (!pr.at_end()) throw FormatError(path + ": trailing bytes after the actor weights");
+    return PolicyFile{std::move(config_yaml), std::move(prov), rl::DeterministicPolicy(m, std::move(net), kActDim)};
+  } catch (const FormatError& e) {
+    const std::string what = e.what();
+    if (what.rfind(path, 0) == 0) throw;
+    throw FormatError(path + ": " + what);
+  }
+}
+
+PolicyFile policy_from_checkpoint(const std::string& checkpoint, const std::string& config_path_in) {
+  const std::string config_path = config_path_in.empty() ? default_config_path(checkpoint) : config_path_in;
+  std::error_code ec;
+  if (!fs::exists(config_path, ec))
+    throw ConfigError(config_path + ": the run's config.yaml not found (give it with --config)");
+  std::ifstream in(config_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  ExperimentConfig cfg = parse_stored_config(text.str(), config_path);
+  if (cfg.method == Method::lee) throw ConfigError(config_path + ": method lee has no policy network");
+  auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
+  TrainLoopState loop;
+  const CheckpointHeader h = load_checkpoint(checkpoint, *agent, loop);
+  if (const std::string d = resume_config_difference(h.config_identity, cfg); !d.empty())
+    throw ConfigError(config_path + ": not the config " + checkpoint + " was trained with (" + d + ")");
+  PolicyProvenance prov;
+  prov.train_seed = cfg.seed;
+  prov.episodes = loop.episode;
+  prov.train_version = h.version;
+  prov.export_version = version_string();
+  prov.source = source_name(checkpoint);
+  prov.alpha = agent->alpha();
+  return PolicyFile{dump_config(cfg), std::move(prov), rl::deterministic_policy(*agent)};
+}
+
+const std::vector<std::string>& policy_interface_keys() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& k : interface_keys()) n.push_back(k.key);
+    return n;
+  }();
+  return names;
+}
+
+void check_policy_config(const PolicyFile& p, const std::string& policy_path, const ExperimentConfig& cfg,
+                         const std::string& source) {
+  if (cfg.eval.explore || cfg.eval.continue_training)
+    throw UsageError(std::string(cfg.eval.explore ? "eval.explore" : "eval.continue_training") +
+                     " needs the training checkpoint (--checkpoint): a policy file " + policy_path +
+                     " holds the deterministic policy only");
+  const ExperimentConfig trained = parse_stored_config(p.config_yaml, policy_path + " (embedded config)");
+  for (const auto& k : interface_keys()) {
+    const std::string want = k.value(trained), got = k.value(cfg);
+    if (want != got)
+      throw ConfigError(source + ": " + k.key + " is " + got + " but policy " + policy_path + " was trained with " +
+                        want + "; the key changes the policy's inputs or outputs (docs/policy_format.md)");
+  }
+}
+
+ResolvedConfig resolve_policy_config(const std::string& policy_path, const std::vector<ConfigOverride>& overrides) {
+  const PolicyFile p = load_policy_file(policy_path);
+  std::vector<ConfigOverride> ov{{"(policy file: trial seed 0 unless --seed)", "seed", "0"}};
+  ov.insert(ov.end(), overrides.begin(), overrides.end());
+  return resolve_stored_config(p.config_yaml, policy_path + " (embedded config)", ov);
+}
+
+int run_export_policy_command(const std::string& checkpoint, const std::string& config_path, const std::string& out,
+                              std::ostream& os) {
+  const PolicyFile p = policy_from_checkpoint(checkpoint, config_path);
+  save_policy_file(out, p);
+  // Read it back, so that a file this binary could not load is never left as a success.
+  const PolicyFile back = load_policy_file(out);
+  std::error_code ec;
+  const auto bytes = fs::file_size(out, ec);
+  os << "wrote " << out << " (" << bytes << " bytes): " << rl::method_name(back.policy.method()) << " actor "
+     << sizes_text(back.policy.actor().sizes()) << ", " << back.policy.actor().num_params() << " weights; trained "
+     << back.provenance.episodes << " episodes, seed " << back.provenance.train_seed << ", huauv "
+     << back.provenance.train_version << "; from " << back.provenance.source << "\n";
+  return 0;
+}
+
+}  // namespace huauv
