@@ -20,6 +20,7 @@
 #include "experiment/policy/policy_file.hpp"
 #include "experiment/eval/select.hpp"
 #include "experiment/version.hpp"
+#include "io/h5_output.hpp"
 #include "rl/serialize.hpp"
 #include "view/view.hpp"
 
@@ -315,6 +316,9 @@ int main(int argc, char** argv) {
     return kExitUsage;
   } catch (const huauv::UsageError& e) {
     std::cerr << "huauv: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const huauv::io::BadFileError& e) {
+    std::cerr << "huauv: bad HDF5 file: " << e.what() << "\n";
     return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "huauv: error: " << e.what() << "\n";

@@ -1,5 +1,6 @@
 #include "io/h5_attributes.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace huauv::io::detail {
@@ -42,11 +43,13 @@ hssize_t attr_points(hid_t aid, const std::string& where) {
 
 void write_attr_string(hid_t oid, const std::string& name, const std::string& v,
                        const std::string& where) {
-  Type t = vlen_utf8();
+  // HDF5 has no zero-length type: "" is one NUL, which readers strip.
+  Type t = fixed_utf8(std::max<size_t>(v.size(), 1));
   Space s(H5Screate(H5S_SCALAR));
   Attr a = replace_attr(oid, name, t.get(), s.get(), where);
-  const char* p = v.c_str();
-  if (H5Awrite(a.get(), t.get(), &p) < 0) fail("cannot write " + where);
+  std::string buf = v;
+  buf.resize(std::max<size_t>(v.size(), 1), '\0');
+  if (H5Awrite(a.get(), t.get(), buf.data()) < 0) fail("cannot write " + where);
 }
 
 void write_attr_num(hid_t oid, const std::string& name, hid_t ftype, hid_t mtype, const void* v,

@@ -93,13 +93,14 @@ bool to_dtype(hid_t tid, DType& out) {
   return false;
 }
 
-Type vlen_utf8() {
+Type fixed_utf8(size_t n) {
   Type t(H5Tcopy(H5T_C_S1));
-  if (!t.ok() || H5Tset_size(t.get(), H5T_VARIABLE) < 0 ||
-      H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0)
+  if (!t.ok() || H5Tset_size(t.get(), n) < 0 || H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0 ||
+      H5Tset_strpad(t.get(), H5T_STR_NULLPAD) < 0)
     fail("cannot create string type");
   return t;
 }
+
 
 // ---- paths ---------------------------------------------------------------------------------
 

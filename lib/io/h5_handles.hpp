@@ -38,6 +38,32 @@ std::string h5_detail();
 // Throws IoError(what + the HDF5 detail), clearing the HDF5 error stack.
 [[noreturn]] void fail(const std::string& what);
 
+// Runs a read of H5Reader with HDF5's printing silenced; every IoError it throws (a failed
+// HDF5 call, a missing object, a wrong type) becomes a BadFileError with the same message.
+template <class F>
+auto reading(F&& f) -> decltype(f()) {
+  ErrGuard g;
+  try {
+    return f();
+  } catch (const BadFileError&) {
+    throw;
+  } catch (const IoError& e) {
+    H5Eclear2(H5E_DEFAULT);
+    throw BadFileError(e.what());
+  }
+}
+
+// ---- file format ---------------------------------------------------------------------------
+
+// Format 2 (new files): superblock and object headers of the HDF5 1.8 format, which carry
+// checksums; Fletcher32 on every chunk; fixed-length string attributes, so no global heap
+// (whose damage crashes HDF5 1.10). Format 1 (older binaries): the 1.0 format without checksums,
+// variable-length strings. Both are read.
+constexpr std::int64_t kFormatVersion = 2;
+// Not 1.10: its superblock marks a file open for writing, and a killed writer's file then no
+// longer opens (HDF5: "file is already open for write"), neither to inspect nor to resume.
+constexpr H5F_libver_t kFormatLowBound = H5F_LIBVER_V18;
+
 // ---- handles -------------------------------------------------------------------------------
 
 template <herr_t (*Close)(hid_t)>
@@ -80,7 +106,8 @@ hid_t mem_type(DType t);
 int elem_size(DType t);
 // Maps an HDF5 datatype onto DType, or returns false.
 bool to_dtype(hid_t tid, DType& out);
-Type vlen_utf8();
+// A fixed-length UTF-8 string type of n bytes (n >= 1), padded with NULs.
+Type fixed_utf8(size_t n);
 
 // ---- paths ---------------------------------------------------------------------------------
 

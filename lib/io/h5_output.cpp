@@ -18,7 +18,6 @@ namespace huauv::io {
 using namespace detail;
 
 namespace {
-constexpr std::int64_t kFormatVersion = 1;
 Plist file_access_plist(FileState& f) {
   Plist fapl(guarded_fapl(&f.guard, &f.driver));
   // STRONG: H5Fclose really closes the file (needed before rename/unlink).
@@ -88,6 +87,8 @@ H5Output H5Output::create(const std::string& final_path) {
       H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0)
     fail("cannot create file creation property list");
   Plist fapl = file_access_plist(f);
+  if (H5Pset_libver_bounds(fapl.get(), kFormatLowBound, H5F_LIBVER_V110) < 0)
+    fail("cannot set the file format of " + f.path);
   f.fid = H5Fcreate(f.path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (f.fid < 0) {
     const std::string d = h5_detail();
@@ -113,6 +114,11 @@ H5Output H5Output::open_append(const std::string& path) {
   Plist fapl = file_access_plist(f);
   f.fid = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
   if (f.fid < 0) fail("cannot open " + path + " for append");
+  // A format-2 file gets its objects in format 2; an older file keeps its format.
+  H5F_info2_t info;
+  if (H5Fget_info2(f.fid, &info) < 0) fail("cannot read the superblock of " + path);
+  if (info.super.version >= 2 && H5Fset_libver_bounds(f.fid, kFormatLowBound, H5F_LIBVER_V110) < 0)
+    fail("cannot set the file format of " + path);
   out.set_attr_int("/", "complete", 0);
   f.h5flush();
   return out;

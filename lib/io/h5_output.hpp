@@ -35,6 +35,14 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What H5Reader throws: the file cannot be read as asked. It is damaged (a checksum fails, it
+// is truncated), not HDF5, or lacks the object or type asked for. Bad input, not a failure of
+// the run (the command line exits 2). The message names the file and the object.
+class BadFileError : public IoError {
+ public:
+  using IoError::IoError;
+};
+
 enum class DType { f64, f32, i32, i64, u8 };
 const char* dtype_name(DType t);  // "float64", "float32", "int32", "int64", "uint8"
 
@@ -149,7 +157,8 @@ class H5Output {
   bool has_table(const std::string& group_path) const;
 
   // Attributes on "/" (root), a group (created if missing) or a column dataset. Replaces an
-  // existing attribute of the same name. Strings are variable-length UTF-8 (h5py reads str).
+  // existing attribute of the same name. Strings are fixed-length UTF-8, so that no global
+  // heap is needed (h5py reads numpy.bytes_; files before format 2 hold variable-length ones).
   void set_attr(const std::string& obj, const std::string& name, const std::string& v);
   void set_attr(const std::string& obj, const std::string& name, const char* v);
   void set_attr(const std::string& obj, const std::string& name, double v);
@@ -200,6 +209,9 @@ struct Matrix {
 };
 
 // Read-only access to a file written by this module (or any HDF5 file with numeric datasets).
+// Every failure is a BadFileError naming the file and the object. Files of format 2 carry
+// checksums on their metadata and on every chunk (Fletcher32), so a damaged byte fails the
+// read instead of returning wrong numbers; older files are read as they are.
 class H5Reader {
  public:
   explicit H5Reader(const std::string& path);

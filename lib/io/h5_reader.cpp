@@ -10,11 +10,12 @@ namespace huauv::io {
 using namespace detail;
 
 H5Reader::H5Reader(const std::string& path) : path_(path) {
-  ErrGuard g;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError("cannot open " + path + ": no such file");
-  fid_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (fid_ < 0) fail("cannot open " + path + " for reading");
+  reading([&] {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw IoError("cannot open " + path + ": no such file");
+    fid_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (fid_ < 0) fail("cannot open " + path + " for reading");
+  });
 }
 H5Reader::H5Reader(H5Reader&& o) noexcept
     : path_(std::move(o.path_)), fid_(std::exchange(o.fid_, -1)) {}
@@ -34,8 +35,7 @@ H5Reader::~H5Reader() {
 }
 
 bool H5Reader::exists(const std::string& path) const {
-  ErrGuard g;
-  return path_exists(fid_, path);
+  return reading([&] { return path_exists(fid_, path); });
 }
 
 namespace {
@@ -72,62 +72,65 @@ Dset open_dataset(hid_t fid, const std::string& file, const std::string& path) {
 }  // namespace
 
 std::vector<std::string> H5Reader::groups(const std::string& group) const {
-  ErrGuard g;
-  return list_children(fid_, path_, group, H5I_GROUP);
+  return reading([&] { return list_children(fid_, path_, group, H5I_GROUP); });
 }
 std::vector<std::string> H5Reader::datasets(const std::string& group) const {
-  ErrGuard g;
-  return list_children(fid_, path_, group, H5I_DATASET);
+  return reading([&] { return list_children(fid_, path_, group, H5I_DATASET); });
 }
 std::vector<std::string> H5Reader::tables() const {
-  ErrGuard g;
-  std::vector<std::string> out;
-  find_tables(fid_, path_, "/", out);
-  return out;
+  return reading([&] {
+    std::vector<std::string> out;
+    find_tables(fid_, path_, "/", out);
+    return out;
+  });
 }
 
 std::int64_t H5Reader::rows(const std::string& dataset) const {
-  ErrGuard g;
-  Dset d = open_dataset(fid_, path_, dataset);
-  return static_cast<std::int64_t>(ds_info(d.get(), path_ + ":" + norm_path(dataset)).dims[0]);
+  return reading([&] {
+    Dset d = open_dataset(fid_, path_, dataset);
+    return static_cast<std::int64_t>(ds_info(d.get(), path_ + ":" + norm_path(dataset)).dims[0]);
+  });
 }
 int H5Reader::width(const std::string& dataset) const {
-  ErrGuard g;
-  Dset d = open_dataset(fid_, path_, dataset);
-  return static_cast<int>(ds_info(d.get(), path_ + ":" + norm_path(dataset)).dims[1]);
+  return reading([&] {
+    Dset d = open_dataset(fid_, path_, dataset);
+    return static_cast<int>(ds_info(d.get(), path_ + ":" + norm_path(dataset)).dims[1]);
+  });
 }
 DType H5Reader::dtype(const std::string& dataset) const {
-  ErrGuard g;
-  Dset d = open_dataset(fid_, path_, dataset);
-  Type t(H5Dget_type(d.get()));
-  DType out;
-  if (!t.ok() || !to_dtype(t.get(), out))
-    throw IoError(path_ + ":" + norm_path(dataset) + " has an unsupported element type");
-  return out;
+  return reading([&] {
+    Dset d = open_dataset(fid_, path_, dataset);
+    Type t(H5Dget_type(d.get()));
+    DType out;
+    if (!t.ok() || !to_dtype(t.get(), out))
+      throw IoError(path_ + ":" + norm_path(dataset) + " has an unsupported element type");
+    return out;
+  });
 }
 
 template <class T>
 Matrix<T> H5Reader::read_matrix(const std::string& dataset, bool require_1d) const {
-  ErrGuard g;
-  const std::string where = path_ + ":" + norm_path(dataset);
-  Dset d = open_dataset(fid_, path_, dataset);
-  Type ft(H5Dget_type(d.get()));
-  H5T_class_t cls = ft.ok() ? H5Tget_class(ft.get()) : H5T_NO_CLASS;
-  if (cls != H5T_INTEGER && (std::is_integral_v<T> || cls != H5T_FLOAT))
-    throw IoError(where + (std::is_integral_v<T> ? " is not an integer column"
-                                                  : " is not a numeric column"));
-  DsInfo info = ds_info(d.get(), where);
-  if (require_1d && info.rank != 1)
-    throw IoError(where + " is 2-D (" + std::to_string(info.dims[0]) + ", " +
-                  std::to_string(info.dims[1]) + "); use the _2d reader");
-  Matrix<T> m;
-  m.rows = static_cast<std::int64_t>(info.dims[0]);
-  m.width = static_cast<int>(info.dims[1]);
-  m.data.resize(static_cast<size_t>(m.rows) * m.width);
-  hid_t mt = std::is_integral_v<T> ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
-  if (!m.data.empty() && H5Dread(d.get(), mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data.data()) < 0)
-    fail("cannot read " + where);
-  return m;
+  return reading([&] {
+    const std::string where = path_ + ":" + norm_path(dataset);
+    Dset d = open_dataset(fid_, path_, dataset);
+    Type ft(H5Dget_type(d.get()));
+    H5T_class_t cls = ft.ok() ? H5Tget_class(ft.get()) : H5T_NO_CLASS;
+    if (cls != H5T_INTEGER && (std::is_integral_v<T> || cls != H5T_FLOAT))
+      throw IoError(where + (std::is_integral_v<T> ? " is not an integer column"
+                                                    : " is not a numeric column"));
+    DsInfo info = ds_info(d.get(), where);
+    if (require_1d && info.rank != 1)
+      throw IoError(where + " is 2-D (" + std::to_string(info.dims[0]) + ", " +
+                    std::to_string(info.dims[1]) + "); use the _2d reader");
+    Matrix<T> m;
+    m.rows = static_cast<std::int64_t>(info.dims[0]);
+    m.width = static_cast<int>(info.dims[1]);
+    m.data.resize(static_cast<size_t>(m.rows) * m.width);
+    hid_t mt = std::is_integral_v<T> ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+    if (!m.data.empty() && H5Dread(d.get(), mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data.data()) < 0)
+      fail("cannot read " + where);
+    return m;
+  });
 }
 
 std::vector<double> H5Reader::read_f64(const std::string& dataset) const {
@@ -151,33 +154,29 @@ herr_t attr_name_cb(hid_t, const char* name, const H5A_info_t*, void* data) {
 }  // namespace
 
 std::vector<std::string> H5Reader::attr_names(const std::string& obj) const {
-  ErrGuard g;
-  Obj o = open_object(fid_, path_, obj, false);
-  std::vector<std::string> out;
-  if (H5Aiterate2(o.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, attr_name_cb, &out) < 0)
-    fail(path_ + ": cannot list attributes of " + norm_path(obj));
-  return out;
+  return reading([&] {
+    Obj o = open_object(fid_, path_, obj, false);
+    std::vector<std::string> out;
+    if (H5Aiterate2(o.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, attr_name_cb, &out) < 0)
+      fail(path_ + ": cannot list attributes of " + norm_path(obj));
+    return out;
+  });
 }
 bool H5Reader::has_attr(const std::string& obj, const std::string& name) const {
-  ErrGuard g;
-  return has_attr_impl(fid_, path_, obj, name);
+  return reading([&] { return has_attr_impl(fid_, path_, obj, name); });
 }
 std::string H5Reader::get_attr_string(const std::string& obj, const std::string& name) const {
-  ErrGuard g;
-  return get_attr_string_impl(fid_, path_, obj, name);
+  return reading([&] { return get_attr_string_impl(fid_, path_, obj, name); });
 }
 std::int64_t H5Reader::get_attr_int(const std::string& obj, const std::string& name) const {
-  ErrGuard g;
-  return get_attr_nums<std::int64_t>(fid_, path_, obj, name, true)[0];
+  return reading([&] { return get_attr_nums<std::int64_t>(fid_, path_, obj, name, true)[0]; });
 }
 double H5Reader::get_attr_double(const std::string& obj, const std::string& name) const {
-  ErrGuard g;
-  return get_attr_nums<double>(fid_, path_, obj, name, true)[0];
+  return reading([&] { return get_attr_nums<double>(fid_, path_, obj, name, true)[0]; });
 }
 std::vector<double> H5Reader::get_attr_doubles(const std::string& obj,
                                                const std::string& name) const {
-  ErrGuard g;
-  return get_attr_nums<double>(fid_, path_, obj, name, false);
+  return reading([&] { return get_attr_nums<double>(fid_, path_, obj, name, false); });
 }
 
 }  // namespace huauv::io

@@ -299,7 +299,7 @@ void detail::FileState::create_columns(Table& t, hid_t group, const std::string&
     Plist dcpl(H5Pcreate(H5P_DATASET_CREATE));
     if (!sp.ok() || !dcpl.ok() || H5Pset_chunk(dcpl.get(), rank, cdims) < 0 ||
         H5Pset_shuffle(dcpl.get()) < 0 || H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0 ||
-        H5Pset_obj_track_times(dcpl.get(), false) < 0)
+        H5Pset_fletcher32(dcpl.get()) < 0 || H5Pset_obj_track_times(dcpl.get(), false) < 0)
       fail("cannot set up column " + dwhere);
     Dset d(H5Dcreate2(group, c.name.c_str(), file_type(c.type), sp.get(), H5P_DEFAULT,
                       dcpl.get(), H5P_DEFAULT));
