@@ -8,8 +8,8 @@
 
 #include "common/stats.hpp"
 #include "config/config.hpp"
-#include "experiment/version.hpp"
 #include "experiment/log_tables.hpp"
+#include "experiment/run_attrs.hpp"
 #include "io/h5_output.hpp"
 
 namespace huauv {
@@ -163,21 +163,14 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
   std::optional<io::TableOf<TrajectoryRow>> traj_t;
   if (!opt.out.empty()) {
     file.emplace(io::H5Output::create(opt.out));
-    file->set_attr("/", "config", config_yaml);
-    file->set_attr("/", "seed", opt.seed);
-    file->set_attr("/", "version", version_string());
-    file->set_attr("/", "git_commit", git_commit());
-    file->set_attr("/", "kind", "eval");
-    file->set_attr("/", "method", method_name(cfg.method));
-    file->set_attr("/", "scenario", cfg.scenario.name);
+    write_run_attrs(*file, "eval", config_yaml, opt.seed, cfg);
     file->set_attr("/", "start", std::vector<double>{start.x(), start.y(), start.z()});
     file->set_attr("/", "target", std::vector<double>{target.x(), target.y(), target.z()});
     const Vec3d s3{start.x(), start.y(), start.z()}, t3{target.x(), target.y(), target.z()};
     if (!cfg.scenario.test.empty() && s3 == cfg.scenario.start && t3 == cfg.scenario.target)
       file->set_attr("/", "test", cfg.scenario.test);  // the named test flown (scenario.tests)
     file->set_attr("/", "trials_requested", opt.trials);
-    file->set_attr("/", "checkpoint", opt.checkpoint);
-    file->set_attr("/", "policy", std::string(lee ? "lee" : policy_kind_name(opt.policy_kind)));
+    write_policy_attrs(*file, opt.checkpoint, lee, opt.policy_kind);
     trials_t.emplace(*file, "/eval");
     if (opt.record_trajectories) traj_t.emplace(*file, "/trajectory");
   }

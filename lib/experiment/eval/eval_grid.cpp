@@ -12,7 +12,7 @@
 
 #include "config/config.hpp"
 #include "experiment/log_tables.hpp"
-#include "experiment/version.hpp"
+#include "experiment/run_attrs.hpp"
 #include "io/h5_output.hpp"
 
 namespace huauv {
@@ -307,15 +307,8 @@ GridSummary run_grid(const ExperimentConfig& cfg, const std::string& config_yaml
   std::optional<io::TableOf<GridTrialRow>> trials_t;
   if (!opt.out.empty()) {
     file.emplace(io::H5Output::create(opt.out));
-    file->set_attr("/", "kind", "grid");
-    file->set_attr("/", "config", config_yaml);
-    file->set_attr("/", "seed", opt.seed);
-    file->set_attr("/", "version", version_string());
-    file->set_attr("/", "git_commit", git_commit());
-    file->set_attr("/", "method", method_name(cfg.method));
-    file->set_attr("/", "scenario", s.name);
-    file->set_attr("/", "checkpoint", opt.checkpoint);
-    file->set_attr("/", "policy", std::string(lee ? "lee" : policy_kind_name(opt.policy_kind)));
+    write_run_attrs(*file, "grid", config_yaml, opt.seed, cfg);
+    write_policy_attrs(*file, opt.checkpoint, lee, opt.policy_kind);
     file->set_attr("/", "trials_per_pair", grid.trials);
     file->set_attr("/", "pairs_requested", sum.pairs_requested);
     file->set_attr("/", "cells", static_cast<int>(grid.cells.size()));

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "config/config.hpp"
+#include "experiment/run_attrs.hpp"
 #include "experiment/version.hpp"
 #include "io/atomic_file.hpp"
 
@@ -117,13 +118,7 @@ TrainLog TrainLog::create(const RunPaths& p, const ExperimentConfig& cfg, const 
   {
     // create() writes a .partial; training logs live in place so that a resume can append.
     io::H5Output f = io::H5Output::create(p.h5.string());
-    f.set_attr("/", "kind", "train");
-    f.set_attr("/", "config", opt.config_yaml);
-    f.set_attr("/", "seed", opt.seed);
-    f.set_attr("/", "version", version_string());
-    f.set_attr("/", "git_commit", git_commit());
-    f.set_attr("/", "method", method_name(cfg.method));
-    f.set_attr("/", "scenario", cfg.scenario.name);
+    write_run_attrs(f, "train", opt.config_yaml, opt.seed, cfg);
     io::TableOf<EpisodeRecord>(f, "/episodes");
     if (cfg.train.log_steps) io::TableOf<StepRow>(f, "/steps");
     f.commit(false);
