@@ -1,0 +1,259 @@
+// lib/io HDF5 file format 2: h5py reads it; checksums make a damaged file a BadFileError
+// naming the file and the object; files of format 1 (older binaries) are still read.
+#include <functional>
+#include <utility>
+
+#include "h5_test_util.hpp"
+
+using namespace h5test;
+
+// Python: h5py reads the file: string attributes as bytes (fixed-length), columns in order,
+// Fletcher32 on every column; the example reader runs.
+TEST_F(H5Test, H5pyReadsFile) {
+  if (!have_h5py())
+    GTEST_SKIP() << "no /usr/bin/python3 with h5py";
+  const std::string path = file("py.h5");
+  {
+    H5Output out = H5Output::create(path);
+    Table& t = out.table("/eval", {{"z", DType::f64}, {"a", DType::i32}, {"v", DType::f32, 2}});
+    for (int r = 0; r < 5; ++r) {
+      t.put(0, r * 0.25);
+      t.put(1, r);
+      t.put(2, std::array<float, 2>{1.f * r, 2.f * r});
+      t.end_row();
+    }
+    out.set_attr("/", "name", "héllo");
+    out.commit(true);
+  }
+  const std::string py = file("check.py");
+  std::ofstream(py) << "import h5py, sys\n"
+                       "f = h5py.File(sys.argv[1], 'r')\n"
+                       "assert isinstance(f.attrs['name'], bytes), type(f.attrs['name'])\n"
+                       "assert f.attrs['name'].decode() == 'héllo'\n"
+                       "assert f.libver[0] == 'v108', f.libver\n"
+                       "assert all(f['eval'][c].fletcher32 for c in f['eval'])\n"
+                       "assert int(f.attrs['complete']) == 1\n"
+                       "assert list(f['eval']) == ['z', 'a', 'v'], list(f['eval'])\n"
+                       "assert f['eval/v'].attrs['unit'] == b''\n"
+                       "assert f['eval/v'].shape == (5, 2)\n"
+                       "assert f['eval/a'].dtype == 'int32'\n"
+                       "assert list(f['eval/z'][:]) == [0, 0.25, 0.5, 0.75, 1.0]\n";
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + py + " " + path).c_str()), 0);
+  const std::string script = std::string(HUAUV_SOURCE_DIR) + "/scripts/read_h5_example.py";
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " " + path + " > " + file("out.txt")).c_str()), 0);
+  std::string printed = slurp(file("out.txt"));
+  EXPECT_NE(printed.find("/eval"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("v_1"), std::string::npos) << printed;
+}
+
+namespace {
+
+// A format-2 file: table /t of two f64 columns over three chunks (rows 2 x 4096 + 100), value
+// r + 0.5 and -r in row r, and the root attributes name and count.
+constexpr std::int64_t kRows = 2 * 4096 + 100;
+void write_format2(const std::string& path) {
+  H5Output out = H5Output::create(path);
+  Table& t = out.table("/t", {{"a", DType::f64}, {"b", DType::f64}});
+  for (std::int64_t r = 0; r < kRows; ++r) {
+    t.put(0, r + 0.5);
+    t.put(1, -static_cast<double>(r));
+    t.end_row();
+  }
+  out.set_attr("/", "name", std::string(300, 'x'));
+  out.set_attr("/", "count", 7);
+  out.commit(true);
+}
+
+// Byte offset and size of chunk i of a dataset.
+std::pair<haddr_t, hsize_t> chunk_at(const std::string& path, const std::string& ds, hsize_t i) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t d = H5Dopen2(f, ds.c_str(), H5P_DEFAULT);
+  hid_t sp = H5Dget_space(d);
+  haddr_t addr = 0;
+  hsize_t size = 0, off[1];
+  unsigned mask = 0;
+  EXPECT_GE(H5Dget_chunk_info(d, sp, i, off, &mask, &addr, &size), 0);
+  H5Sclose(sp);
+  H5Dclose(d);
+  H5Fclose(f);
+  return {addr, size};
+}
+
+void flip(const std::string& path, std::uint64_t at) {
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(static_cast<std::streamoff>(at));
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ 0x5a);
+  f.seekp(static_cast<std::streamoff>(at));
+  f.write(&c, 1);
+}
+
+std::string bad_file_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const BadFileError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("<not a BadFileError: ") + e.what() + ">";
+  }
+  return "<no error>";
+}
+
+}  // namespace
+
+// What format 2 is made of: the 1.8 superblock and object headers (checksummed), Fletcher32
+// after shuffle and deflate on every column, fixed-length string attributes.
+TEST_F(H5Test, FormatTwoCarriesChecksums) {
+  const std::string path = file("f2.h5");
+  write_format2(path);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  H5F_info2_t info;
+  ASSERT_GE(H5Fget_info2(f, &info), 0);
+  EXPECT_EQ(info.super.version, 2u);  // the 1.8 format (0: 1.0, no checksums)
+  hid_t d = H5Dopen2(f, "/t/a", H5P_DEFAULT);
+  hid_t dcpl = H5Dget_create_plist(d);
+  ASSERT_EQ(H5Pget_nfilters(dcpl), 3);
+  const auto filter = [&](unsigned i) {
+    unsigned flags = 0;
+    size_t n = 0;  // no parameters wanted
+    return H5Pget_filter2(dcpl, i, &flags, &n, nullptr, 0, nullptr, nullptr);
+  };
+  EXPECT_EQ(filter(0), H5Z_FILTER_SHUFFLE);
+  EXPECT_EQ(filter(1), H5Z_FILTER_DEFLATE);
+  EXPECT_EQ(filter(2), H5Z_FILTER_FLETCHER32);
+  hid_t a = H5Aopen(f, "name", H5P_DEFAULT);
+  hid_t ty = H5Aget_type(a);
+  EXPECT_EQ(H5Tis_variable_str(ty), 0);
+  EXPECT_EQ(H5Tget_size(ty), 300u);
+  for (hid_t id : {ty}) H5Tclose(id);
+  H5Aclose(a);
+  H5Pclose(dcpl);
+  H5Dclose(d);
+  H5Fclose(f);
+  H5Reader rd(path);
+  EXPECT_EQ(rd.get_attr_int("/", "io_format_version"), 2);
+  EXPECT_EQ(rd.get_attr_string("/", "name"), std::string(300, 'x'));
+}
+
+// Strings of any length round-trip, the empty one included (stored as one NUL), and one past
+// the 64 KiB of an object header message (dense attribute storage, format 2 only).
+TEST_F(H5Test, StringAttributesRoundTrip) {
+  const std::string path = file("s.h5");
+  const std::string big(100000, 'y'), utf = "héllo ✓";
+  {
+    H5Output out = H5Output::create(path);
+    out.set_attr("/", "empty", std::string());
+    out.set_attr("/", "utf", utf);
+    out.set_attr("/", "big", big);
+    out.set_attr("/g", "x", "short");
+    out.set_attr("/g", "x", "a longer value than before");  // replaced with another size
+    out.commit(true);
+  }
+  H5Reader rd(path);
+  EXPECT_EQ(rd.get_attr_string("/", "empty"), "");
+  EXPECT_EQ(rd.get_attr_string("/", "utf"), utf);
+  EXPECT_EQ(rd.get_attr_string("/", "big"), big);
+  EXPECT_EQ(rd.get_attr_string("/g", "x"), "a longer value than before");
+}
+
+// A byte flipped in a chunk: that column's read is a BadFileError naming the file and the
+// column, never other numbers; the other column reads exactly.
+TEST_F(H5Test, DamagedChunkIsRefused) {
+  const std::string path = file("d.h5");
+  write_format2(path);
+  const auto [at, size] = chunk_at(path, "/t/a", 1);
+  ASSERT_GT(size, 8u);
+  flip(path, at + size / 2);
+  H5Reader rd(path);
+  const std::string e = bad_file_error([&] { rd.read_f64("/t/a"); });
+  EXPECT_NE(e.find(path + ":/t/a"), std::string::npos) << e;
+  EXPECT_NE(e.find("HDF5:"), std::string::npos) << e;
+  const auto b = rd.read_f64("/t/b");
+  ASSERT_EQ(b.size(), static_cast<size_t>(kRows));
+  for (std::int64_t r = 0; r < kRows; ++r) ASSERT_EQ(b[r], -static_cast<double>(r)) << r;
+  // The damage in the checksum itself (the chunk's last 4 bytes) is found as well.
+  const std::string p2 = file("d2.h5");
+  write_format2(p2);
+  const auto [at2, size2] = chunk_at(p2, "/t/b", 0);
+  flip(p2, at2 + size2 - 1);
+  H5Reader rd2(p2);
+  EXPECT_NE(bad_file_error([&] { rd2.read_f64("/t/b"); }).find(p2 + ":/t/b"), std::string::npos);
+}
+
+// A byte flipped in the root object header (its attributes live there) or in the superblock,
+// and a file cut short: the file does not open or the attribute is refused, naming the file.
+TEST_F(H5Test, DamagedHeaderAndTruncatedFileAreRefused) {
+  ::testing::internal::CaptureStderr();
+  const std::string path = file("h.h5");
+  write_format2(path);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  H5O_info_t oi;
+  ASSERT_GE(H5Oget_info2(f, &oi, H5O_INFO_BASIC), 0);
+  H5Fclose(f);
+  const std::string raw = slurp(path);
+  const std::uint64_t name_at = raw.find(std::string(300, 'x'));  // the attribute's value
+  ASSERT_NE(name_at, std::string::npos);
+  struct Case {
+    const char* what;
+    std::uint64_t at;
+  };
+  for (const Case& c : {Case{"superblock", 20}, Case{"root header", oi.addr + 6},
+                        Case{"attribute value", name_at + 150}}) {
+    const std::string p = file(std::string("h_") + std::to_string(c.at) + ".h5");
+    fs::copy_file(path, p);
+    flip(p, c.at);
+    const std::string e = bad_file_error([&] {
+      H5Reader rd(p);
+      rd.get_attr_string("/", "name");
+    });
+    EXPECT_NE(e.find(p), std::string::npos) << c.what << ": " << e;
+  }
+  for (std::uint64_t n : {std::uint64_t{0}, std::uint64_t{100}, raw.size() / 2, raw.size() - 1}) {
+    const std::string p = file("cut" + std::to_string(n) + ".h5");
+    std::ofstream(p, std::ios::binary) << raw.substr(0, n);
+    const std::string e = bad_file_error([&] { H5Reader rd(p); rd.read_f64("/t/a"); });
+    EXPECT_NE(e.find(p), std::string::npos) << n << ": " << e;
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "HDF5 printed its error stack";
+}
+
+// tests/data/h5_format1_eval.h5 was written by huauv before format 2 (commit 5e287fd:
+// `huauv eval default --trials 3 --seed 0 --no-trajectories`): the 1.0 format, variable-length
+// strings, no Fletcher32. It still reads, with the values of that run (3 arrivals in 99 steps,
+// t_air 14.32 s: its summary line), and appending to it keeps its format.
+TEST_F(H5Test, ReadsFormatOneFiles) {
+  const std::string src = std::string(HUAUV_SOURCE_DIR) + "/tests/data/h5_format1_eval.h5";
+  {
+    H5Reader rd(src);
+    EXPECT_EQ(rd.get_attr_int("/", "io_format_version"), 1);
+    EXPECT_EQ(rd.get_attr_string("/", "kind"), "eval");
+    EXPECT_EQ(rd.get_attr_string("/", "method"), "lee");
+    EXPECT_EQ(rd.get_attr_string("/", "checkpoint"), "");
+    EXPECT_EQ(rd.get_attr_int("/", "trials_completed"), 3);
+    EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
+    EXPECT_EQ(rd.read_i64("/eval/success"), (std::vector<std::int64_t>{1, 1, 1}));
+    for (double t : rd.read_f64("/eval/t_air")) EXPECT_NEAR(t, 14.32, 1e-9);
+  }
+  const std::string path = file("old.h5");
+  fs::copy_file(src, path);
+  {
+    H5Output out = H5Output::open_append(path);
+    out.set_attr("/", "note", "appended");
+    Table& t = out.table("/eval", {{"trial", DType::i32}, {"seed", DType::i64}, {"success", DType::i32},
+                                   {"outcome", DType::i32}, {"collision_cause", DType::i32}, {"t_air", DType::f64},
+                                   {"t_under", DType::f64}, {"steps", DType::i32}, {"final_distance", DType::f64},
+                                   {"alpha", DType::f64}, {"updates", DType::i64}});
+    EXPECT_EQ(t.rows(), 3);
+    out.commit(true);
+  }
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  H5F_info2_t info;
+  ASSERT_GE(H5Fget_info2(f, &info), 0);
+  EXPECT_EQ(info.super.version, 0u);
+  H5Fclose(f);
+  H5Reader rd(path);
+  EXPECT_EQ(rd.get_attr_string("/", "note"), "appended");
+  EXPECT_EQ(rd.get_attr_string("/", "kind"), "eval");
+  EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
+}
