@@ -48,8 +48,13 @@ def columns(group):
     return cols
 
 
+def attr_value(v):
+    # huauv writes fixed-length string attributes, which h5py reads as bytes (older files: str).
+    return v.decode() if isinstance(v, bytes) else v
+
+
 def attrs_text(obj):
-    return ", ".join(f"{k}={obj.attrs[k]!r}" for k in obj.attrs)
+    return ", ".join(f"{k}={attr_value(obj.attrs[k])!r}" for k in obj.attrs)
 
 
 def main():
@@ -72,8 +77,8 @@ def main():
                 print(f"  WARNING: unequal column lengths {sorted(lengths)}; showing {n}")
             for name, ds in g.items():
                 if isinstance(ds, h5py.Dataset):
-                    unit = ds.attrs.get("unit", "")
-                    doc = ds.attrs.get("doc", "")
+                    unit = attr_value(ds.attrs.get("unit", ""))
+                    doc = attr_value(ds.attrs.get("doc", ""))
                     print(f"  {name:16s} {str(ds.dtype):8s} {str(ds.shape):14s} "
                           f"{('[' + unit + ']') if unit else '':8s} {doc}")
             if pd is not None:

@@ -221,7 +221,7 @@ assert "(2 grid evaluations run)" in r.stdout, r.stdout  # the policy's and Lee 
 ck = os.path.join(out, "ck_grid.h5")
 run_ok([huauv, "eval", quick2, "--checkpoint", os.path.join(tiny, "checkpoint.bin"), "--seed", "1000", spec, "--out", ck])
 with h5py.File(os.path.join(real, "grid", "ddpg_env2_s4.h5"), "r") as fp, h5py.File(ck, "r") as fc:
-    assert fp.attrs["method"] == "ddpg" and fp.attrs["scenario"] == "env2" and int(fp.attrs["seed"]) == 1000
+    assert fp.attrs["method"] == b"ddpg" and fp.attrs["scenario"] == b"env2" and int(fp.attrs["seed"]) == 1000
     n = 0
     for grp in ("pairs", "trials"):
         for k in fc[grp]:

@@ -48,8 +48,8 @@ from plot_seeds import MIN_SEEDS_FOR_BOOTSTRAP  # noqa: E402
 def complete(path):
     try:
         with h5py.File(path, "r") as f:
-            return int(f.attrs["complete"]) == 1 and psm._s(f.attrs.get("kind", "")) == "grid"
-    except (OSError, KeyError):
+            return int(f.attrs["complete"]) == 1 and psm._s(f.attrs.get("kind", "")) == "grid" and psm.intact(f)
+    except (OSError, KeyError, ValueError, RuntimeError):  # not HDF5, truncated, damaged, odd attributes
         return False
 
 

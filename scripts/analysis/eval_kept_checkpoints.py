@@ -38,11 +38,25 @@ import yaml
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
+def read_object(_, o):
+    """Reads an object's attributes and data (visititems: returns None, or the walk stops)."""
+    for k in o.attrs:
+        o.attrs[k]
+    if isinstance(o, h5py.Dataset):
+        o[()]
+
+
 def complete(path, trials):
+    """A finished eval of `trials` trials whose every attribute and dataset reads (a damaged file
+    fails a checksum and is made again)."""
     try:
         with h5py.File(path, "r") as f:
-            return int(f.attrs["complete"]) == 1 and int(f.attrs["trials_completed"]) == trials
-    except (OSError, KeyError):
+            if int(f.attrs["complete"]) != 1 or int(f.attrs["trials_completed"]) != trials:
+                return False
+            read_object("/", f)  # damaged bytes fail a checksum: the file is made again
+            f.visititems(read_object)
+            return True
+    except (OSError, KeyError, ValueError, RuntimeError):  # h5py: RuntimeError for some HDF5 errors
         return False
 
 

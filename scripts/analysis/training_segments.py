@@ -53,12 +53,16 @@ def segment_counts(episode, arrivals, collision, cause, teleport):
 def load(path):
     if os.path.isdir(path):
         path = os.path.join(path, "train.h5")
-    with h5py.File(path, "r") as f:
-        if f.attrs.get("kind", b"") not in (b"train", "train"):
-            sys.exit(f"training_segments: {path} is not a training file (kind {f.attrs.get('kind')!r})")
-        e = f["episodes"]
-        cols = {c: e[c][:] for c in ("episode", "arrivals", "collision", "collision_cause", "eval")}
-        cfg = yaml.safe_load(f.attrs["config"]) or {}
+    try:
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("kind", b"") not in (b"train", "train"):
+                sys.exit(f"training_segments: {path} is not a training file (kind {f.attrs.get('kind')!r})")
+            e = f["episodes"]
+            cols = {c: e[c][:] for c in ("episode", "arrivals", "collision", "collision_cause", "eval")}
+            cfg = yaml.safe_load(f.attrs["config"]) or {}
+    except (OSError, KeyError, ValueError, RuntimeError) as err:  # not HDF5, truncated, or damaged
+        print(f"training_segments: {path}: cannot read ({err})", file=sys.stderr)
+        sys.exit(2)
     teleport = bool((cfg.get("task") or {}).get("teleport_on_arrival", False))
     return path, cols, teleport
 

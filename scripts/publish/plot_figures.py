@@ -39,6 +39,11 @@ LABEL = {"ddpg": "3DNDRL-D (DDPG)", "sac": "3DNDRL-S (SAC)", "td3": "TD3", "lee"
 DIRS = {"air_water": "air → water", "water_air": "water → air"}
 
 
+def text(v):
+    """A string attribute: huauv writes fixed-length ones (h5py: bytes), older binaries str."""
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
 def save(fig, out, name):
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=130, bbox_inches="tight")
@@ -62,7 +67,7 @@ def fig_rewards(run, out):
         for path in runs:
             try:
                 with h5py.File(path, "r") as f:
-                    method = f.attrs["method"]
+                    method = text(f.attrs["method"])
                     e = f["episodes"]
                     train = e["eval"][:] == 0
                     ret = e["return"][:][train]
@@ -90,7 +95,7 @@ def eval_files(run, env, direction):
     files = {}
     for path in sorted(glob.glob(os.path.join(run, "eval", f"env{env}_{direction}_*.h5"))):
         with h5py.File(path, "r") as f:
-            method = f.attrs["method"]
+            method = text(f.attrs["method"])
         files.setdefault(method, path)  # first seed of each method
     return files
 

@@ -39,7 +39,24 @@ class InputError(Exception):
 
 
 def _s(v):
+    """A string attribute: huauv writes fixed-length ones (h5py: bytes), older binaries str."""
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def read_object(_, o):
+    """Reads an object's attributes and data (visititems: returns None, or the walk stops)."""
+    for k in o.attrs:
+        o.attrs[k]
+    if isinstance(o, h5py.Dataset):
+        o[()]
+
+
+def intact(f):
+    """Every attribute and dataset of an open file reads (else OSError): damaged bytes fail a
+    checksum (files of io_format_version 2), so a damaged file is made again rather than reused."""
+    read_object("/", f)
+    f.visititems(read_object)
+    return True
 
 
 def read_grid(path):
@@ -48,24 +65,31 @@ def read_grid(path):
         f = h5py.File(path, "r")
     except OSError as e:
         raise InputError(f"{path}: cannot open ({e})") from None
-    with f:
-        a = f.attrs
-        if _s(a.get("kind", "")) != "grid":
-            raise InputError(f"{path}: not a `huauv eval --grid` file (kind = {_s(a.get('kind', '?'))!r})")
-        if int(a.get("complete", 0)) != 1:
-            raise InputError(f"{path}: incomplete (complete = 0): an interrupted or failed grid evaluation")
-        p = f["pairs"]
-        g = {k: p[k][:] for k in ("direction", "cell", "start", "target", "source", "test", "trials",
-                                  "success_fraction", "solved")}
-        tests = _s(a["tests"]).split(",") if _s(a["tests"]) else []
-        g.update(path=path, scenario=_s(a["scenario"]), method=_s(a["method"]), seed=int(a["seed"]),
-                 vary=_s(a["vary"]), air=np.asarray(a["air"]), water=np.asarray(a["water"]),
-                 risers=np.asarray(a["risers"]).reshape(-1, 3), half=float(a["tank_half_width"]),
-                 spacing=float(a["spacing"]), tests=tests, trials_per_pair=int(a["trials_per_pair"]),
-                 checkpoint=_s(a["checkpoint"]))
-        for d in DIRECTIONS.values():
-            if f"solved_fraction_{d}" in a:
-                g[f"solved_fraction_{d}"] = float(a[f"solved_fraction_{d}"])
+    try:
+        with f:
+            return _grid(path, f)
+    except (OSError, KeyError, ValueError, RuntimeError) as e:  # a read or a checksum failed: damaged
+        raise InputError(f"{path}: cannot read ({e})") from None
+
+
+def _grid(path, f):
+    a = f.attrs
+    if _s(a.get("kind", "")) != "grid":
+        raise InputError(f"{path}: not a `huauv eval --grid` file (kind = {_s(a.get('kind', '?'))!r})")
+    if int(a.get("complete", 0)) != 1:
+        raise InputError(f"{path}: incomplete (complete = 0): an interrupted or failed grid evaluation")
+    p = f["pairs"]
+    g = {k: p[k][:] for k in ("direction", "cell", "start", "target", "source", "test", "trials",
+                              "success_fraction", "solved")}
+    tests = _s(a["tests"]).split(",") if _s(a["tests"]) else []
+    g.update(path=path, scenario=_s(a["scenario"]), method=_s(a["method"]), seed=int(a["seed"]),
+             vary=_s(a["vary"]), air=np.asarray(a["air"]), water=np.asarray(a["water"]),
+             risers=np.asarray(a["risers"]).reshape(-1, 3), half=float(a["tank_half_width"]),
+             spacing=float(a["spacing"]), tests=tests, trials_per_pair=int(a["trials_per_pair"]),
+             checkpoint=_s(a["checkpoint"]))
+    for d in DIRECTIONS.values():
+        if f"solved_fraction_{d}" in a:
+            g[f"solved_fraction_{d}"] = float(a[f"solved_fraction_{d}"])
     return g
 
 

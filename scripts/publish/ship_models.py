@@ -149,7 +149,7 @@ def main():
                              f"{config}: the run is not that config's experiment")
             sc = scores(os.path.join(tmp, f"{name}_{test}.h5"))
             rows.append({
-                "policy": os.path.relpath(policy, ROOT), "method": method, "env": str(own.attrs["scenario"]),
+                "policy": os.path.relpath(policy, ROOT), "method": method, "env": own.attrs["scenario"].decode(),
                 "config": os.path.relpath(os.path.abspath(config), ROOT), "train_seed": train_seed,
                 "episodes": episodes, "commit": commit, "bytes": len(data),
                 "sha256": hashlib.sha256(data).hexdigest(), "test": test, "trials": sc["trials"], "seed": a.seed,

@@ -125,6 +125,14 @@ def differences(path, row):
     return out
 
 
+def read_object(_, o):
+    """Reads an object's attributes and data (visititems: returns None, or the walk stops)."""
+    for k in o.attrs:
+        o.attrs[k]
+    if isinstance(o, h5py.Dataset):
+        o[()]
+
+
 def reusable(path, test, method, scenario, policy_file):
     """A finished eval of this test and protocol (and of this policy, for a DRL row)."""
     if not os.path.isfile(path):
@@ -132,13 +140,19 @@ def reusable(path, test, method, scenario, policy_file):
     try:
         with h5py.File(path, "r") as f:
             a = f.attrs
-            ok = (a.get("kind") == "eval" and a.get("complete") == 1 and a.get("test") == test
-                  and a.get("method") == method and a.get("scenario") == scenario
+            # String attributes are bytes in huauv's files (fixed-length), str in older ones.
+            s = lambda k: a[k].decode() if isinstance(a.get(k), bytes) else a.get(k)
+            ok = (s("kind") == "eval" and a.get("complete") == 1 and s("test") == test
+                  and s("method") == method and s("scenario") == scenario
                   and a.get("seed") == SEED and a.get("trials_completed") == TRIALS)
             if ok and policy_file:
-                ok = os.path.basename(str(a.get("checkpoint", ""))) == os.path.basename(policy_file)
+                ok = os.path.basename(str(s("checkpoint") or "")) == os.path.basename(policy_file)
+            # Everything reads: damaged bytes fail a checksum, and the file is made again.
+            if ok:
+                read_object("/", f)
+                f.visititems(read_object)
             return bool(ok)
-    except (OSError, ValueError):  # not HDF5, truncated, or odd attributes
+    except (OSError, KeyError, ValueError, RuntimeError):  # not HDF5, truncated, damaged, odd attributes
         return False
 
 

@@ -42,7 +42,7 @@ def test_lee_matches_huauv_eval(tmp, huauv_bin, name, trials, seed):
     assert s["trials"] == trials and s["requested"] == trials
     assert_same_file(cli, py)
     with h5py.File(py) as f:
-        assert f.attrs["policy"] == "lee"
+        assert f.attrs["policy"] == b"lee"  # fixed-length strings: bytes in h5py
         assert np.array_equal(f["eval/steps"][()], s["per_trial"]["steps"])
 
 
@@ -83,7 +83,7 @@ def test_python_policy_is_the_test_protocol(tmp):
     assert list(s["per_trial"]["t_air"]) == t_air
     assert s["trials"] == trials and max(steps) > 10
     with h5py.File(tmp / "p.h5") as f:
-        assert f.attrs["policy"] == "deterministic"
+        assert f.attrs["policy"] == b"deterministic"
         assert np.array_equal(f["trajectory/reward"][()], rewards)
 
 
