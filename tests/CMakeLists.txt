@@ -79,6 +79,13 @@ add_test(NAME golden_bit_identity
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/regress.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/golden)
 set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300 COST 400)
 
+# huauv's HDF5 files damaged at seeded random bytes (metadata, attribute values, chunks) and cut
+# short: every reader (report, view, h5py, the scripts' readers and reuse checks) gives the
+# undamaged result or refuses the file by name, never a signal or other numbers.
+add_test(NAME h5_corruption
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/h5_corruption_check.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/h5_corruption)
+set_tests_properties(h5_corruption PROPERTIES TIMEOUT 600 COST 200)
+
 # lib/common/fewseed_stats against scipy.stats: a helper prints the C++ answers as JSON and
 # tests/fewseed_stats_check.py compares them; scripts/publish/plot_seeds.py on a small generated CSV.
 add_executable(fewseed_stats_dump fewseed_stats_dump.cpp)
