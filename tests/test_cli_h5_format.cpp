@@ -70,8 +70,12 @@ TEST(CliH5Format, FormatOneFileReportsAsTheSameRunNow) {
     const auto r = run_huauv("report " + d.string() + " --out " + (d / "rep").string());
     ASSERT_EQ(r.rc, 0) << r.out;
   }
-  for (const char* t : {"table2.csv", "table2.md", "table2_per_seed.csv"})
-    EXPECT_EQ(slurp(a / "rep" / t), slurp(b / "rep" / t)) << t;
+  for (const char* t : {"table2.csv", "table2_per_seed.csv"}) EXPECT_EQ(slurp(a / "rep" / t), slurp(b / "rep" / t)) << t;
+  const auto tables = [](const fs::path& md) {  // the provenance names the binaries' commits
+    const std::string s = slurp(md);
+    return s.substr(0, s.find("## Provenance"));
+  };
+  EXPECT_EQ(tables(a / "rep" / "table2.md"), tables(b / "rep" / "table2.md"));
   EXPECT_NE(slurp(a / "rep" / "table2.csv").find("100"), std::string::npos);  // 3 of 3 arrived
   if (view_built()) {
     const auto v = run_huauv("view " + (a / "eval" / "lee_s0.h5").string() + " --no-replay --out " + (a / "v.html").string());
