@@ -1,7 +1,7 @@
 #include "experiment/run_attrs.hpp"
 
 #include "config/config.hpp"
-#include "experiment/eval.hpp"
+#include "experiment/eval/eval.hpp"
 #include "experiment/version.hpp"
 #include "io/h5_output.hpp"
 
