@@ -325,7 +325,7 @@ TEST(ShippedModels, ReproduceTheirManifestRows) {
     ASSERT_TRUE(fs::exists(pol)) << pol;
     EXPECT_EQ(std::to_string(fs::file_size(pol)), row["bytes"]) << pol;
     const PolicyFile pf = load_policy_file(pol);
-    EXPECT_EQ(rl::method_name(pf.policy.method()), row["method"]);
+    EXPECT_EQ(method_name(pf.policy.method()), row["method"]);
     EXPECT_EQ(std::to_string(pf.provenance.train_seed), row["train_seed"]);
     if (row["policy"] != "models/ddpg_env1_s2.policy") continue;
     const fs::path out = tmp("shipped_" + row["test"] + ".h5");

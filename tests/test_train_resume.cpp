@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "train_test_util.hpp"
 #include "config/config.hpp"
 #include "experiment/train/checkpoint.hpp"
@@ -183,6 +185,41 @@ TEST(ResumeErrors, IdentityFromAnOlderBinaryMatchesWhenNewKeysAreDefault) {
   newer.insert(newer.find("  action_latency"), "  future_option: 1.0\n");
   EXPECT_FALSE(resume_config_matches(newer, c));
   EXPECT_FALSE(resume_config_matches("not: [a config", c));
+}
+
+// The resume check compares the resolved configs key by key, not the text: an identity whose
+// YAML has another layout (flow style, another indent) is the same training. The check once
+// patched the literal "\ntrain:\n  episodes: 0\n" and refused such a text.
+TEST(ResumeErrors, IdentityIsComparedKeyByKeyNotAsText) {
+  ExperimentConfig c = parse_config(yaml("td3"), "t.yaml");
+  c.seed = 17;
+  ExperimentConfig c0 = c;
+  c0.train.episodes = 0;
+  const YAML::Node tree = YAML::Load(dump_config(c0));
+  YAML::Node one_line = YAML::Clone(tree);
+  one_line.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter flow;
+  flow << one_line;
+  YAML::Emitter block;
+  block.SetIndent(4);
+  block << tree;
+  for (const std::string& text : {std::string(flow.c_str()), std::string(block.c_str())}) {
+    ASSERT_EQ(text.find("\ntrain:\n  episodes: 0\n"), std::string::npos) << text;
+    EXPECT_TRUE(resume_config_matches(text, c)) << text;
+    EXPECT_EQ(resume_config_difference(text, c), "");
+    ExperimentConfig reseeded = c;
+    reseeded.seed = 18;
+    EXPECT_FALSE(resume_config_matches(text, reseeded));
+    EXPECT_EQ(resume_config_difference(text, reseeded), "seed: 17 in the checkpoint, 18 in this run");
+    ExperimentConfig longer = c;
+    longer.train.episodes = 999;
+    longer.train.keep_checkpoints_every = 5;
+    longer.compute.threads = 2;
+    EXPECT_TRUE(resume_config_matches(text, longer));
+    ExperimentConfig logged = c;  // /steps covers every episode or none
+    logged.train.log_steps = true;
+    EXPECT_FALSE(resume_config_matches(text, logged));
+  }
 }
 
 TEST(ResumeErrors, DamagedLogFallsBackToTheCheckpointSnapshot) {

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "config/names.hpp"
 #include "config/params.hpp"
 
 namespace huauv {
@@ -52,7 +53,9 @@ ExperimentConfig parse_config(const std::string& yaml_text, const std::string& s
 // A resolved config that huauv stored (the HDF5 `config` attribute, a checkpoint's identity),
 // maybe by an older binary: also reads `agent.tau: -1` and `agent.critic_loss: auto`, which
 // older binaries wrote for "the method's default", as that default.
-ExperimentConfig parse_stored_config(const std::string& yaml_text, const std::string& source);
+// Keys tagged any of `drop` are read as absent (this binary's defaults), so that a key a
+// comparison ignores cannot refuse the rest (a checkpoint identity's train.episodes 0).
+ExperimentConfig parse_stored_config(const std::string& yaml_text, const std::string& source, unsigned drop = 0);
 // resolve_config for a stored resolved config (a policy file's, docs/policy_format.md), read as
 // parse_stored_config, then the overrides; `source` names it in messages.
 ResolvedConfig resolve_stored_config(const std::string& yaml_text, const std::string& source,
@@ -71,8 +74,56 @@ extern const char* const kDefaultConfigYaml;
 // The embedded quick agent experiment (`huauv train quick`): small DDPG, 30 episodes.
 extern const char* const kQuickConfigYaml;
 
-const char* method_name(Method m);
-const char* medium_profile_name(MediumProfile p);
+// What a key is to an experiment beyond its value. The schema (config/schema.hpp) tags its keys,
+// and every command that must tell keys apart reads the tags rather than a list of its own. A
+// key below a tagged section has the section's tags too.
+enum KeyTag : unsigned {
+  // How the arithmetic runs, not what it computes (compute.*): results are bit-identical for
+  // every value. Read and checked, never dumped.
+  kTagCompute = 1u << 0,
+  // May change when a training resumes: its length (train.episodes) and its kept copies
+  // (train.keep_checkpoints_every).
+  kTagResumable = 1u << 1,
+  // What is written beside the results, not the results: train.keep_checkpoints_every,
+  // train.log_steps.
+  kTagOutput = 1u << 2,
+  // Names of poses, not poses: scenario.tests, scenario.test.
+  kTagLabel = 1u << 3,
+  // What differs between the replicates of one experiment in a report row: seed, the test's
+  // poses (scenario.start, scenario.target, scenario.test) and eval.trials.
+  kTagReplicate = 1u << 4,
+  // Read by the Lee baseline only: lee.reference_speed (the agents' commands use the gains).
+  kTagLeeOnly = 1u << 5,
+  // Read by the learning agents only: agent.*, train.*.
+  kTagLearnerOnly = 1u << 6,
+  // A policy's inputs and outputs (method, layer sizes, sensor fan, action scaling): a policy
+  // file runs only where they are the ones it was trained with (docs/policy_format.md).
+  kTagInterface = 1u << 7,
+};
+
+// The tags of a key path, with those of the sections above it; a path below a key (a named
+// test's "scenario.tests.air_water.start") or unknown below a section has the tags of its
+// longest known prefix; 0 for a path that is no key.
+unsigned key_tags(const std::string& path);
+// The key paths tagged any of `tags`, in schema order (a tagged section is one path, "compute").
+std::vector<std::string> keys_tagged(unsigned tags);
+// cfg with every key tagged any of `tags` set to zero: 0, false, an empty string or list.
+ExperimentConfig zero_tagged(const ExperimentConfig& cfg, unsigned tags);
+
+// One key of a resolved config: its path, tags and value as messages write it ("0.25",
+// "[512, 512, 512]", "ddpg"). Lists and named tests are one value each.
+struct KeyValue {
+  std::string key;
+  unsigned tags = 0;
+  std::string value;
+};
+// Every key of cfg in schema order (compute included), the method's defaults filled in.
+std::vector<KeyValue> key_values(const ExperimentConfig& cfg);
+struct KeyDifference {
+  std::string key, a, b;  // the values in a and b
+};
+// The keys, other than those tagged any of `ignore`, whose values differ between a and b.
+std::vector<KeyDifference> config_differences(const ExperimentConfig& a, const ExperimentConfig& b, unsigned ignore);
 
 // Checks the cross-field rules (rates, poses in the tank, shapes). Throws ConfigError.
 void validate_config(const ExperimentConfig& cfg, const std::string& source);

@@ -32,7 +32,7 @@ std::unique_ptr<Agent> make_agent(Method m, const AgentParams& p, int obs_dim, i
     case Method::td3: return std::make_unique<Td3>(p, obs_dim, act_dim, seed);
     case Method::lee: break;
   }
-  throw std::invalid_argument(std::string("make_agent: method '") + rl::method_name(m) + "' is not a learning agent");
+  throw std::invalid_argument(std::string("make_agent: method '") + method_name(m) + "' is not a learning agent");
 }
 
 }  // namespace huauv::rl

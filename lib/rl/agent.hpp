@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "config/names.hpp"  // method_name
 #include "config/params.hpp"
 #include "rl/serialize.hpp"
 
@@ -64,7 +65,5 @@ int store_transition(Agent& agent, int arrival_repeats, const float* s, const fl
 // Method::ddpg, sac or td3 (std::invalid_argument otherwise, or for bad params).
 std::unique_ptr<Agent> make_agent(Method m, const AgentParams& p, int obs_dim, int act_dim,
                                   std::uint64_t seed);
-
-const char* method_name(Method m);
 
 }  // namespace huauv::rl

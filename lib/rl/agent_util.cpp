@@ -3,6 +3,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "config/names.hpp"
+
 namespace huauv::rl {
 
 namespace {
@@ -10,16 +12,6 @@ constexpr char kMagic[8] = {'H', 'U', 'A', 'U', 'V', 'A', 'G', 'T'};
 
 std::string shape_str(int out, int in) { return std::to_string(out) + "x" + std::to_string(in); }
 }  // namespace
-
-const char* method_name(Method m) {
-  switch (m) {
-    case Method::lee: return "lee";
-    case Method::ddpg: return "ddpg";
-    case Method::sac: return "sac";
-    case Method::td3: return "td3";
-  }
-  return "unknown";
-}
 
 LossKind resolve_critic_loss(const AgentParams& p, Method m) {
   return p.critic_loss.value_or(default_critic_loss(m)) == CriticLoss::huber ? LossKind::huber : LossKind::mse;

@@ -92,13 +92,12 @@ class PyAgent {
   PyAgent(const std::string& method, int obs_dim, int act_dim, const py::dict& params, std::uint64_t seed)
       : p_(params_from(params)), obs_dim_(obs_dim), act_dim_(act_dim) {
     try {
-      if (method == "ddpg") m_ = Method::ddpg;
-      else if (method == "sac") m_ = Method::sac;
-      else if (method == "td3") m_ = Method::td3;
-      if (method == "ddpg") ddpg_ = std::make_unique<rl::Ddpg>(p_, obs_dim, act_dim, seed);
-      else if (method == "sac") sac_ = std::make_unique<rl::Sac>(p_, obs_dim, act_dim, seed);
-      else if (method == "td3") td3_ = std::make_unique<rl::Td3>(p_, obs_dim, act_dim, seed);
+      const std::optional<Method> m = method_from_name(method);
+      if (m == Method::ddpg) ddpg_ = std::make_unique<rl::Ddpg>(p_, obs_dim, act_dim, seed);
+      else if (m == Method::sac) sac_ = std::make_unique<rl::Sac>(p_, obs_dim, act_dim, seed);
+      else if (m == Method::td3) td3_ = std::make_unique<rl::Td3>(p_, obs_dim, act_dim, seed);
       else throw py::value_error("rl.Agent: method must be 'ddpg', 'sac' or 'td3', not '" + method + "'");
+      m_ = *m;
     } catch (const std::invalid_argument& e) {
       throw py::value_error(std::string("rl.Agent: ") + e.what());
     }

@@ -104,10 +104,10 @@ int run_bench_command(const LoadedConfig& c, double seconds, bool json, std::ost
   long gemm_reps = 0, gemm32_reps = 0;
 
   // Updates: a buffer filled with random transitions, warm-up passed.
-  std::vector<MethodBench> methods = {{"ddpg"}, {"sac"}, {"td3"}};
+  const Method ms[] = {Method::ddpg, Method::sac, Method::td3};
+  std::vector<MethodBench> methods = {{method_name(ms[0])}, {method_name(ms[1])}, {method_name(ms[2])}};
   std::vector<MethodBench> methods32 = methods;
   std::vector<double> speedups(3, 0.0);
-  const Method ms[] = {Method::ddpg, Method::sac, Method::td3};
   double infer_us = 0;
   for (int i = 0; i < 3; ++i) {
     AgentParams p = cfg.agent;

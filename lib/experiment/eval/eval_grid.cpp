@@ -86,7 +86,7 @@ GridSpec parse_grid_spec(const std::string& spec) {
   if (root.IsNull()) return g;
   if (!root.IsMap()) rd.fail(root, "grid", "expected a mapping of grid keys");
   // YAML 1.2 requires unique keys; yaml-cpp keeps both, and the loop below would take the last,
-  // so a repeated key is refused naming both places, as config files are (config.cpp).
+  // so a repeated key is refused naming both places, as config files are (config/text.cpp).
   std::map<std::string, YAML::Mark> seen;
   for (const auto& kv : root) {
     std::string key;

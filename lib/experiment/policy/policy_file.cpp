@@ -1,11 +1,9 @@
 #include "experiment/policy/policy_file.hpp"
 
-#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -55,27 +53,10 @@ std::string sizes_text(const std::vector<int>& s) {
   return t;
 }
 
-// Shortest text that reads back to x, as in messages about config keys.
-std::string num(double x) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, x);
-  return std::string(b, r.ptr);
-}
-
-std::string list_text(const std::vector<int>& v) {
-  std::string t = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) t += ", ";
-    t += std::to_string(v[i]);
-  }
-  return t + "]";
-}
-
 Method method_from(const std::string& name, const std::string& path) {
-  if (name == "ddpg") return Method::ddpg;
-  if (name == "sac") return Method::sac;
-  if (name == "td3") return Method::td3;
-  throw FormatError(path + ": policy method '" + name + "' (expected ddpg, sac or td3)");
+  const std::optional<Method> m = method_from_name(name);
+  if (!m || *m == Method::lee) throw FormatError(path + ": policy method '" + name + "' (expected ddpg, sac or td3)");
+  return *m;
 }
 
 std::vector<std::uint8_t> read_bytes(const std::string& path) {
@@ -100,29 +81,12 @@ std::string default_config_path(const std::string& checkpoint) {
   return (dir / "config.yaml").string();
 }
 
-struct InterfaceKey {
-  std::string key;
-  std::function<std::string(const ExperimentConfig&)> value;
-};
-
-const std::vector<InterfaceKey>& interface_keys() {
-  static const std::vector<InterfaceKey> keys = {
-      {"method", [](const ExperimentConfig& c) { return std::string(method_name(c.method)); }},
-      {"agent.actor_hidden",
-       [](const ExperimentConfig& c) { return list_text(c.agent.actor_hidden); }},
-      {"sensor.beams", [](const ExperimentConfig& c) { return std::to_string(c.sensor.beams); }},
-      {"sensor.fov_min_deg", [](const ExperimentConfig& c) { return num(c.sensor.fov_min_deg); }},
-      {"sensor.fov_max_deg", [](const ExperimentConfig& c) { return num(c.sensor.fov_max_deg); }},
-      {"sensor.range_min", [](const ExperimentConfig& c) { return num(c.sensor.range_min); }},
-      {"sensor.range_max", [](const ExperimentConfig& c) { return num(c.sensor.range_max); }},
-      {"sensor.range_max_water", [](const ExperimentConfig& c) { return num(c.sensor.range_max_water); }},
-      {"sensor.no_return", [](const ExperimentConfig& c) { return num(c.sensor.no_return); }},
-      {"task.step_duration", [](const ExperimentConfig& c) { return num(c.task.step_duration); }},
-      {"task.v_max", [](const ExperimentConfig& c) { return num(c.task.v_max); }},
-      {"task.vz_max", [](const ExperimentConfig& c) { return num(c.task.vz_max); }},
-      {"task.yaw_max", [](const ExperimentConfig& c) { return num(c.task.yaw_max); }},
-  };
-  return keys;
+// The keys tagged kTagInterface (config.hpp) with their values, in schema order.
+std::vector<KeyValue> interface_values(const ExperimentConfig& c) {
+  std::vector<KeyValue> out;
+  for (KeyValue& kv : key_values(c))
+    if (kv.tags & kTagInterface) out.push_back(std::move(kv));
+  return out;
 }
 
 }  // namespace
@@ -130,7 +94,7 @@ const std::vector<InterfaceKey>& interface_keys() {
 void save_policy_file(const std::string& path, const PolicyFile& pf) {
   const rl::Mlp<float>& net = pf.policy.actor();
   ByteWriter p;
-  p.put_string(rl::method_name(pf.policy.method()));
+  p.put_string(method_name(pf.policy.method()));
   p.put_string(pf.config_yaml);
   p.put(pf.provenance.train_seed);
   p.put(static_cast<std::int32_t>(pf.provenance.episodes));
@@ -207,7 +171,7 @@ PolicyFile load_policy_file(const std::string& path) {
     if (norm != kNormalisationNone)
       throw FormatError(path + ": observation normalisation " + std::to_string(norm) + " (this huauv has none, 0)");
     if (head != head_name(m))
-      throw FormatError(path + ": action head '" + head + "' for " + rl::method_name(m) + " (expected '" +
+      throw FormatError(path + ": action head '" + head + "' for " + method_name(m) + " (expected '" +
                         head_name(m) + "')");
     const auto sizes32 = pr.get_vector<std::int32_t>("actor sizes", 64);
     const rl::Activation hidden = activation_from(pr.get<std::uint8_t>("hidden activation"), path);
@@ -222,7 +186,7 @@ PolicyFile load_policy_file(const std::string& path) {
       throw FormatError(std::string(e.what()));
     }
     if (cfg.method != m)
-      throw FormatError(path + ": the network is a " + rl::method_name(m) + " actor but the embedded config has method " +
+      throw FormatError(path + ": the network is a " + method_name(m) + " actor but the embedded config has method " +
                         method_name(cfg.method));
     const rl::ActorShape want = rl::actor_shape(m, cfg.agent, kObsDim, kActDim);
     if (sizes != want.sizes || (sizes.size() > 2 && hidden != want.hidden) || output != want.output)
@@ -266,11 +230,7 @@ PolicyFile policy_from_checkpoint(const std::string& checkpoint, const std::stri
 }
 
 const std::vector<std::string>& policy_interface_keys() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& k : interface_keys()) n.push_back(k.key);
-    return n;
-  }();
+  static const std::vector<std::string> names = keys_tagged(kTagInterface);
   return names;
 }
 
@@ -281,12 +241,12 @@ void check_policy_config(const PolicyFile& p, const std::string& policy_path, co
                      " needs the training checkpoint (--checkpoint): a policy file " + policy_path +
                      " holds the deterministic policy only");
   const ExperimentConfig trained = parse_stored_config(p.config_yaml, policy_path + " (embedded config)");
-  for (const auto& k : interface_keys()) {
-    const std::string want = k.value(trained), got = k.value(cfg);
-    if (want != got)
-      throw ConfigError(source + ": " + k.key + " is " + got + " but policy " + policy_path + " was trained with " +
-                        want + "; the key changes the policy's inputs or outputs (docs/policy_format.md)");
-  }
+  const std::vector<KeyValue> want = interface_values(trained), got = interface_values(cfg);
+  for (std::size_t i = 0; i < want.size(); ++i)
+    if (want[i].value != got[i].value)
+      throw ConfigError(source + ": " + want[i].key + " is " + got[i].value + " but policy " + policy_path +
+                        " was trained with " + want[i].value +
+                        "; the key changes the policy's inputs or outputs (docs/policy_format.md)");
 }
 
 ResolvedConfig resolve_policy_config(const std::string& policy_path, const std::vector<ConfigOverride>& overrides) {
@@ -304,7 +264,7 @@ int run_export_policy_command(const std::string& checkpoint, const std::string& 
   const PolicyFile back = load_policy_file(out);
   std::error_code ec;
   const auto bytes = fs::file_size(out, ec);
-  os << "wrote " << out << " (" << bytes << " bytes): " << rl::method_name(back.policy.method()) << " actor "
+  os << "wrote " << out << " (" << bytes << " bytes): " << method_name(back.policy.method()) << " actor "
      << sizes_text(back.policy.actor().sizes()) << ", " << back.policy.actor().num_params() << " weights; trained "
      << back.provenance.episodes << " episodes, seed " << back.provenance.train_seed << ", huauv "
      << back.provenance.train_version << "; from " << back.provenance.source << "\n";

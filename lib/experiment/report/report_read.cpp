@@ -29,36 +29,20 @@ std::string RowKey::env() const {
 
 namespace {
 
-std::string method_label(const std::string& m) {
-  if (m == "ddpg") return "DDPG";
-  if (m == "sac") return "SAC";
-  if (m == "td3") return "TD3";
-  return "LEE";
-}
-
 // --- variants -------------------------------------------------------------------------------
 
-// Keys that differ between the replicates of one row without making another experiment: the
-// evaluation seed (`seed`; the training seed is not in an eval file's config), the test pose,
-// the trial count, the `compute` section (threads) and output-only options.
-bool per_replicate_key(const std::string& k) {
-  static const std::set<std::string> keys = {"seed",       "scenario.start", "scenario.target",
-                                             "scenario.test", "eval.trials", "train.keep_checkpoints_every",
-                                             "train.log_steps"};
-  return keys.count(k) || k == "compute" || k.rfind("compute.", 0) == 0;
-}
+// Keys that differ between the replicates of one row without making another experiment (the
+// key tags of config.hpp): the evaluation seed (the training seed is not in an eval file's
+// config), the test pose, the trial count, the output-only keys and compute. Unlike a resume,
+// a row tells apart train.episodes (a shorter training is another experiment) and the named
+// tests scenario.tests (other tests under one scenario name are another scenario file).
+bool per_replicate_key(const std::string& k) { return key_tags(k) & (kTagReplicate | kTagOutput | kTagCompute); }
 
 // Keys the method never reads: the Lee baseline's reference trajectory (lee.reference_speed,
 // whose default changed between binaries) is not flown by a DRL agent, whose velocity commands
-// go through the Lee controller's gains, and the Lee baseline has no agent to train. As
-// training's resume check (config_identity in train.cpp) treats them.
+// go through the Lee controller's gains, and the Lee baseline has no agent to train.
 bool unused_by_method(const std::string& k, const std::string& method) {
-  const auto in = [&](const char* section) {
-    const std::string s(section);
-    return k == s || k.rfind(s + ".", 0) == 0;
-  };
-  if (method == "lee") return in("agent") || in("train");
-  return k == "lee.reference_speed";
+  return key_tags(k) & (method == "lee" ? kTagLearnerOnly : kTagLeeOnly);
 }
 
 // A node as one line of YAML flow style, so that a list or a mapping is one comparable value.
@@ -284,7 +268,8 @@ EvalFiles read_eval_files(const fs::path& eval_dir) {
                                   : test == "water_air" ? "Water-Air"
                                   : !test.empty()       ? test
                                   : start.size() == 3 && start[2] > 0 ? "Air-Water" : "Water-Air";
-    const std::string method = method_label(r.get_attr_string("/", "method"));
+    // As the table labels it; a name that is no method is the baseline's.
+    const std::string method = method_label(method_from_name(r.get_attr_string("/", "method")).value_or(Method::lee));
     Replicate rep;
     rep.file = fs::path(f).filename().string();
     rep.source = f;

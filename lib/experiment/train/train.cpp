@@ -25,33 +25,26 @@ namespace {
 constexpr std::uint64_t kEpisodeSeedStream = 7;
 constexpr std::uint64_t kHerStream = 105;  // agent.her's goal draws, from the episode seed
 
-// Config identity for resume: everything except the run length must match the checkpoint.
-std::string config_identity(const ExperimentConfig& cfg) {
-  ExperimentConfig c = cfg;
-  c.train.episodes = 0;
-  c.train.keep_checkpoints_every = 0;  // output only
-  // Labels and Lee-baseline keys that do not change a training: the scenario's test names
-  // (start and target stay in), and lee.reference_speed, whose default changed from 0 to 0.25.
-  c.scenario.tests.clear();
-  c.scenario.test.clear();
-  c.lee.reference_speed = 0.0;
-  return dump_config(c);
+// Keys a training does not depend on, so a resume may change them (or an older binary wrote them
+// otherwise): its length and kept copies, the names of the test poses (start and target stay
+// in), and lee.reference_speed, which only the Lee baseline flies (its default changed from 0 to
+// 0.25). compute.* is never stored (kTagCompute).
+constexpr unsigned kNotTheTraining = kTagResumable | kTagLabel | kTagLeeOnly;
+
+// Config identity, stored in every checkpoint: the dump with those keys at zero.
+std::string config_identity(const ExperimentConfig& cfg) { return dump_config(zero_tagged(cfg, kNotTheTraining)); }
+
+// A stored identity read by this binary, whose defaults fill the keys an older one lacked; the
+// keys it holds at zero (train.episodes 0 is below the config minimum) read as absent.
+ExperimentConfig read_identity(const std::string& stored) {
+  return parse_stored_config(stored, "checkpoint config", kNotTheTraining);
 }
 
 }  // namespace
 
 bool resume_config_matches(const std::string& stored, const ExperimentConfig& cfg) {
-  const std::string current = config_identity(cfg);
-  if (stored == current) return true;
-  // Re-read the stored identity so that this binary's defaults fill the keys it lacks. It holds
-  // train.episodes 0, below the config minimum, so it is read at 1 and compared at 0 again.
-  std::string text = stored;
-  const std::string zero = "\ntrain:\n  episodes: 0\n";
-  const auto at = text.find(zero);
-  if (at == std::string::npos) return false;
-  text.replace(at, zero.size(), "\ntrain:\n  episodes: 1\n");
   try {
-    return config_identity(parse_stored_config(text, "checkpoint config")) == current;
+    return config_differences(read_identity(stored), cfg, kNotTheTraining | kTagCompute).empty();
   } catch (const std::exception&) {
     return false;  // a key this binary does not know (a newer binary wrote it), or a bad value
   }
@@ -59,15 +52,11 @@ bool resume_config_matches(const std::string& stored, const ExperimentConfig& cf
 
 std::string resume_config_difference(const std::string& stored, const ExperimentConfig& cfg) {
   if (resume_config_matches(stored, cfg)) return "";
-  // The stored identity as this binary reads it (its defaults fill keys an older binary lacked).
-  std::string text = stored, theirs = stored;
-  const std::string zero = "\ntrain:\n  episodes: 0\n";
-  if (const auto at = text.find(zero); at != std::string::npos) {
-    text.replace(at, zero.size(), "\ntrain:\n  episodes: 1\n");
-    try {
-      theirs = config_identity(parse_stored_config(text, "checkpoint config"));
-    } catch (const std::exception&) {
-    }
+  // The stored identity as this binary writes it, so that both sides have the same form.
+  std::string theirs = stored;
+  try {
+    theirs = config_identity(read_identity(stored));
+  } catch (const std::exception&) {
   }
   const std::string d = config_difference(theirs, config_identity(cfg), "the checkpoint", "this run");
   return d.empty() ? "the stored config does not read back here" : d;

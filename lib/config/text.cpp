@@ -1,0 +1,131 @@
+#include "config/text.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+namespace huauv::config_detail {
+
+std::string fmt_num(double x) {
+  char buf[64];
+  if (std::isfinite(x) && x == std::trunc(x) && std::fabs(x) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", x);
+    return buf;
+  }
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+std::string shortest(double x) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a float in YAML
+  return s;
+}
+
+std::string range_text(const Range& r) {
+  if (r.lo > -kInf && r.hi < kInf)
+    return std::string(r.lo_open ? "in (" : "in [") + fmt_num(r.lo) + ", " + fmt_num(r.hi) +
+           (r.hi_open ? ")" : "]");
+  if (r.lo > -kInf) return std::string(r.lo_open ? "> " : ">= ") + fmt_num(r.lo);
+  if (r.hi < kInf) return std::string(r.hi_open ? "< " : "<= ") + fmt_num(r.hi);
+  return "finite";
+}
+
+bool in_range(double x, const Range& r) {
+  if (!std::isfinite(x)) return false;
+  if (r.lo_open ? !(x > r.lo) : !(x >= r.lo)) return false;
+  if (r.hi_open ? !(x < r.hi) : !(x <= r.hi)) return false;
+  return true;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+namespace {
+// YAML 1.2 requires the keys of a mapping to be unique; yaml-cpp keeps both entries and the
+// merge would silently take the last, so a repeated key (a typo, mostly) is refused.
+void refuse_duplicate_keys(const YAML::Node& n, const std::string& source, const std::string& prefix) {
+  const auto place = [&](const YAML::Mark& m) {
+    return source + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  };
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) refuse_duplicate_keys(n[i], source, prefix + "[" + std::to_string(i) + "]");
+  } else if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar()) continue;  // reported as a bad key where the key is read
+      const std::string k = it->first.Scalar();
+      const std::string path = prefix.empty() ? k : prefix + "." + k;
+      const auto [first, fresh] = seen.emplace(k, it->first.Mark());
+      if (!fresh)
+        throw ConfigError(place(it->first.Mark()) + ": " + path + ": duplicate key, already given at " +
+                          place(first->second) + " (YAML keys must be unique; remove one)");
+      refuse_duplicate_keys(it->second, source, path);
+    }
+  }
+}
+}  // namespace
+
+YAML::Node load_yaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    std::ostringstream o;
+    o << source << ":" << (e.mark.line + 1) << ":" << (e.mark.column + 1) << ": YAML syntax error: " << e.msg;
+    throw ConfigError(o.str());
+  }
+  refuse_duplicate_keys(root, source, "");
+  return root;
+}
+
+std::string read_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ConfigError(path + ": " + what + " not found");
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a YAML " + what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open " + what);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool blank(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto p = line.find_first_not_of(" \t\r");
+    if (p != std::string::npos && line[p] != '#') return false;
+  }
+  return true;
+}
+
+std::string leaf_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar().empty() ? "''" : n.Scalar();
+  YAML::Node flow = YAML::Clone(n);
+  flow.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter e;
+  e << flow;
+  return e.c_str();
+}
+
+}  // namespace huauv::config_detail
