@@ -15,6 +15,7 @@
 
 #include "cli_test_util.hpp"
 #include "config/config.hpp"
+#include "env/nav_env.hpp"
 #include "experiment/eval/eval_grid.hpp"
 #include "io/h5_output.hpp"
 
@@ -64,6 +65,13 @@ void check_invariants(const ExperimentConfig& c, const Grid& g) {
     for (const GridPair& p : g.pairs) n += p.test == static_cast<int>(t);
     EXPECT_EQ(n, 1) << s.tests[t].name;
   }
+}
+
+// The first scan of a vehicle at rest at p (yaw 0): what the simulator makes of a pose.
+double first_scan(const ExperimentConfig& c, const Vec3d& p) {
+  NavEnv env(c);
+  env.reset(Vector3(p[0], p[1], p[2]), 0.0, Vector3(0, 0, 2.5), 1);
+  return env.episode().scan.min();
 }
 
 }  // namespace
@@ -248,6 +256,56 @@ TEST(GridGeometry, PosesThatCannotBeUsedAreRefused) {
   EXPECT_THROW(make_grid(bare, GridSpec{}), ConfigError);
 }
 
+// A fixed pose within task.collision_range of a riser's surface: (-2.5, 1.5) is sqrt(0.5) m from
+// riser 3's axis at (-2, 2), 0.107 m from its surface. Its first scan reads below the collision
+// range (the simulator's own geometry), so every trial from it would be a collision at once:
+// refused, naming the key and the riser. 0.65 m out on the same line is accepted, and its first
+// scan is clear.
+TEST(GridGeometry, AFixedPoseWithinTheCollisionRangeIsRefused) {
+  const ExperimentConfig c = load("lee_env2_air_water.yaml");
+  const double cr = c.task.collision_range;
+  GridSpec s;
+  s.air = Vec3d{-2.5, 1.5, 3.0};
+  EXPECT_LT(first_scan(c, *s.air), cr);
+  try {
+    make_grid(c, s);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("grid: air: (-2.5, 1.5, 3) is 0.107 m from the surface of riser 3 at (-2, 2), "
+                                          "radius 0.6, within task.collision_range (0.6 m)", 0), 0u)
+        << e.what();
+  }
+  const double out = (0.6 + 0.65) / std::sqrt(2.0);
+  s.air = Vec3d{-2.0 - out, 2.0 - out, 3.0};
+  EXPECT_GE(first_scan(c, *s.air), cr);
+  EXPECT_NO_THROW(make_grid(c, s));
+  // A wall is an obstacle too: 0.4 m from x = 4.9.
+  s = GridSpec{};
+  s.water = Vec3d{4.5, 0.0, -1.0};
+  EXPECT_LT(first_scan(c, *s.water), cr);
+  try {
+    make_grid(c, s);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid: water: (4.5, 0, -1) is 0.4 m from the tank wall at x = 4.9"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// A riser spans its z range only, for the grid as for the config: above a stub that ends under
+// water, the default air pose (0, 0, 2.5) is free space (its first scan is clear), and the grid
+// takes it. The grid's own check once refused it as "inside riser 0".
+TEST(GridGeometry, RisersSpanTheirZRangeAsTheConfigSays) {
+  const ExperimentConfig c = parse_config(
+      "scenario: {base: env1, risers: [{x: 0, y: 0, radius: 0.6, z_min: -1.4, z_max: -0.5}]}\nmethod: lee\n", "stub.yaml");
+  EXPECT_EQ(c.scenario.start, (Vec3d{0, 0, 2.5}));
+  EXPECT_GE(first_scan(c, c.scenario.start), c.task.collision_range);
+  const Grid g = make_grid(c, GridSpec{});
+  EXPECT_EQ(g.air, (Vec3d{0, 0, 2.5}));
+  check_invariants(c, g);
+}
+
 TEST(CliGrid, BadInputExitsTwoNamingTheOption) {
   CmdResult r = run("eval " + cfg("lee_env1_air_water.yaml") + " --grid '{spacing: 0}'");
   EXPECT_EQ(r.rc, 2) << r.out;
@@ -264,6 +322,14 @@ TEST(CliGrid, BadInputExitsTwoNamingTheOption) {
   r = run("eval " + cfg("lee_env1_air_water.yaml") + " --grid --trials 0");
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find("--trials"), std::string::npos) << r.out;
+  // As a new user would try it: an air pose 0.1 m from a riser of env 2. Refused, nothing written.
+  const fs::path out = tmp("near_riser.h5");
+  fs::remove(out);
+  r = run("eval " + cfg("lee_env2_air_water.yaml") + " --grid '{air: [-2.5, 1.5, 3.0]}' --out " + out.string());
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("grid: air: (-2.5, 1.5, 3) is 0.107 m from the surface of riser 3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("task.collision_range"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // A grid pair with a Table II pose is that test's evaluation, trial for trial: the same code

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/geometry.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/train/her.hpp"
 #include "experiment/train/train.hpp"
@@ -325,6 +326,8 @@ TEST(TankStarts, KeepTheirClearanceInBothMedia) {
       EXPECT_LE(std::fabs(q.x()), half - clear);
       EXPECT_LE(std::fabs(q.y()), half - clear);
       for (const Riser& r : cfg.scenario.risers) EXPECT_GE(std::hypot(q.x() - r.x, q.y() - r.y), r.radius + clear);
+      // The pose check of config/geometry.hpp, whose riser rule the sampler shares, agrees.
+      EXPECT_FALSE(check_pose(cfg.scenario, {q.x(), q.y(), q.z()}, clear)) << q.transpose();
     }
     // The first leg crosses the surface: even episodes start in air towards a water target.
     EXPECT_EQ(p.z() > 0, e % 2 == 0);

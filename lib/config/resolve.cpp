@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "config/geometry.hpp"
 #include "config/text.hpp"
 
 namespace huauv {
@@ -54,18 +55,7 @@ void validate_impl(const ExperimentConfig& c, const ParseContext& ctx) {
          "already explores in 9 of every 10 trials (as the authors' scripts); leave eval.explore false");
   // Poses: inside the tank interior, between floor and ceiling, outside every riser.
   auto check_point = [&](const std::string& key, const Vec3d& p) {
-    const double w = s.tank_half_width;
-    if (std::fabs(p[0]) >= w || std::fabs(p[1]) >= w)
-      fail(key, "(" + fmt_num(p[0]) + ", " + fmt_num(p[1]) + ", " + fmt_num(p[2]) + ") is outside the tank (|x|, |y| < " + fmt_num(w) + ")");
-    if (p[2] <= s.floor_z || p[2] >= s.ceiling_z)
-      fail(key, "z = " + fmt_num(p[2]) + " is outside the tank (floor " + fmt_num(s.floor_z) + ", ceiling " + fmt_num(s.ceiling_z) + ")");
-    for (std::size_t i = 0; i < s.risers.size(); ++i) {
-      const Riser& r = s.risers[i];
-      const double d = std::hypot(p[0] - r.x, p[1] - r.y);
-      if (d <= r.radius && p[2] >= r.z_min && p[2] <= r.z_max)
-        fail(key, "(" + fmt_num(p[0]) + ", " + fmt_num(p[1]) + ", " + fmt_num(p[2]) + ") is inside riser " + std::to_string(i) +
-                      " at (" + fmt_num(r.x) + ", " + fmt_num(r.y) + "), radius " + fmt_num(r.radius));
-    }
+    if (const PoseCheck f = check_pose(s, p)) fail(key, f.text);
   };
   check_point("scenario.start", s.start);
   check_point("scenario.target", s.target);

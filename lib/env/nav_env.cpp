@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "config/config.hpp"
+#include "config/geometry.hpp"
 
 namespace huauv {
 
@@ -133,10 +134,9 @@ Vector3 NavEnv::sample_tank_point(bool water, const std::vector<Vector3>& avoid,
     const double x = rng.uniform(-half, half);
     const double y = rng.uniform(-half, half);
     const double z = rng.uniform(zr[0], zr[1]);
+    // The walls' clearance is the square drawn from (check_pose's near_wall rule).
     bool ok = true;
-    for (const Riser& r : s.risers)
-      ok &= !(z >= r.z_min - t.tank_clearance && z <= r.z_max + t.tank_clearance &&
-              std::hypot(x - r.x, y - r.y) < r.radius + t.tank_clearance);
+    for (const Riser& r : s.risers) ok &= clear_of_riser(r, x, y, z, t.tank_clearance);
     for (const Vector3& a : avoid) ok &= std::hypot(x - a.x(), y - a.y()) >= clear;
     if (ok) return {x, y, z};
   }

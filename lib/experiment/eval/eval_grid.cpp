@@ -11,6 +11,7 @@
 #include <map>
 
 #include "config/config.hpp"
+#include "config/geometry.hpp"
 #include "experiment/log_tables.hpp"
 #include "experiment/run_attrs.hpp"
 #include "io/h5_output.hpp"
@@ -28,8 +29,6 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
-
-std::string point(const Vec3d& p) { return "(" + num(p[0]) + ", " + num(p[1]) + ", " + num(p[2]) + ")"; }
 
 // --- GRIDSPEC parsing: every key named in its error, as the config parser does.
 
@@ -167,14 +166,19 @@ Grid make_grid(const ExperimentConfig& cfg, const GridSpec& spec) {
     throw ConfigError("grid: " + test_names(s) + " between air and water; set the grid keys air and water");
   g.air = *air;
   g.water = *water;
-  // A pose must lie in the tank, outside the risers, and with its whole arrival ball on its
-  // side of the surface and inside the floor margin and the ceiling, since each is a target.
-  auto check_pose = [&](const std::string& key, const Vec3d& p, bool air_side) {
-    if (std::fabs(p[0]) >= s.tank_half_width || std::fabs(p[1]) >= s.tank_half_width)
-      throw ConfigError("grid: " + key + ": " + point(p) + " is outside the tank (|x|, |y| < " + num(s.tank_half_width) + ")");
-    for (std::size_t i = 0; i < s.risers.size(); ++i)
-      if (std::hypot(p[0] - s.risers[i].x, p[1] - s.risers[i].y) <= s.risers[i].radius)
-        throw ConfigError("grid: " + key + ": " + point(p) + " is inside riser " + std::to_string(i));
+  // A pose must be a pose of the scenario (config/geometry.hpp) at least task.collision_range
+  // from every wall and riser surface, where a scan is a collision, and have its whole arrival
+  // ball on its side of the surface and inside the floor margin and the ceiling, since each is
+  // a target.
+  auto check_fixed = [&](const std::string& key, const Vec3d& p, bool air_side) {
+    const double cr = cfg.task.collision_range;
+    if (const PoseCheck f = check_pose(s, p, cr)) {
+      std::string why = "grid: " + key + ": " + f.text;
+      if (f.fault == PoseFault::near_wall || f.fault == PoseFault::near_riser)
+        why += ", within task.collision_range (" + num(cr) + " m): a scan there is a collision, so every trial starting "
+               "there collides at once; give a pose at least " + num(cr) + " m from every wall and riser surface";
+      throw ConfigError(why);
+    }
     if (air_side && !(p[2] - ar > 0.0 && p[2] + ar < s.ceiling_z))
       throw ConfigError("grid: " + key + ": z = " + num(p[2]) + " must lie in (" + num(ar) + ", " + num(s.ceiling_z - ar) +
                         "): in air, an arrival radius (task.arrival_radius) from the surface and the ceiling");
@@ -183,8 +187,8 @@ Grid make_grid(const ExperimentConfig& cfg, const GridSpec& spec) {
       throw ConfigError("grid: " + key + ": z = " + num(p[2]) + " must lie in (" + num(low) + ", " + num(-ar) +
                         "]: under water, an arrival radius from the surface and the floor margin");
   };
-  check_pose("air", g.air, true);
-  check_pose("water", g.water, false);
+  check_fixed("air", g.air, true);
+  check_fixed("water", g.water, false);
 
   auto clear = [&](double x, double y) {
     if (std::fabs(x) > half + kSameCell || std::fabs(y) > half + kSameCell) return false;
