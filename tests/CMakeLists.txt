@@ -160,12 +160,19 @@ add_test(NAME slurm_profile_local_cluster
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh ${CMAKE_BINARY_DIR}/slurm_test)
 # COST: the longest tests start first, so that ctest -j2 overlaps them with the short ones.
 set_tests_properties(slurm_profile_local_cluster PROPERTIES TIMEOUT 600 LABELS slurm COST 1000
-                     SKIP_RETURN_CODE 77 ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
+                     SKIP_RETURN_CODE 77 ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>"
+                     RESOURCE_LOCK private_slurm)
 # The same private SLURM on a machine whose host name does not resolve (renamed in a UTS
 # namespace of the test's own): up, one batch job on the node, down by PID. About 10 s.
 add_test(NAME slurm_unresolvable_host
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_noresolve.sh ${CMAKE_BINARY_DIR}/slurm_noresolve)
-set_tests_properties(slurm_unresolvable_host PROPERTIES TIMEOUT 120 LABELS slurm SKIP_RETURN_CODE 77)
+set_tests_properties(slurm_unresolvable_host PROPERTIES TIMEOUT 120 LABELS slurm SKIP_RETURN_CODE 77
+                     RESOURCE_LOCK private_slurm)
+# The profile's job script alone (no SLURM): a SIGTERM that comes before the job's command has
+# started still reaches the command, which checkpoints. About 2 s.
+add_test(NAME slurm_jobscript_late_command
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_jobscript.sh ${CMAKE_BINARY_DIR}/slurm_jobscript)
+set_tests_properties(slurm_jobscript_late_command PROPERTIES TIMEOUT 60 LABELS slurm)
 
 # huauv view (docs/viewer.md): the page's decoding and geometry under node's test runner, and the
 # pages of real eval, grid and training files in headless Chromium against the files' datasets,

@@ -78,19 +78,30 @@ done
 
 # The long job was interrupted, resumed where it stopped, and its result equals the reference.
 cmp -s "$W/ref/long.txt" "$R/out/long.txt" || fail "interrupted result $(cat "$R/out/long.txt") differs from uninterrupted $(cat "$W/ref/long.txt")"
-$PY - "$R/ckpt/long.events" $STEPS <<'PYEOF' || fail "events of the long job are wrong (see $R/ckpt/long.events)"
-import sys
+$PY - "$R/ckpt/long.events" $STEPS "$R/logs/slurm/long" <<'PYEOF' || fail "events of the long job are wrong (see $R/ckpt/long.events)"
+import glob, sys
 lines = open(sys.argv[1]).read().split("\n")[:-1]
 steps = int(sys.argv[2])
-starts = [l for l in lines if l.startswith("start")]
 terms = [int(l.split("step=")[1]) for l in lines if l.startswith("sigterm")]
 assert len(terms) >= 1, "never interrupted"
-assert len(starts) == len(terms) + 1, (starts, terms)
-# Each retry starts at the step its predecessor checkpointed.
-resumed = [int(s.split("step=")[1].split()[0]) for s in starts]
-assert resumed == [0] + terms, (resumed, terms)
-assert all(0 < t < steps for t in terms) and terms == sorted(terms)
+assert all(0 < t < steps for t in terms) and terms == sorted(terms), terms
 assert lines[-1] == f"finished step={steps}", lines[-1]
+# Each start resumes at the last checkpoint written before it (0 before any). An attempt that
+# ends without one (killed before its command saw the signal) is allowed, since the retry then
+# repeats its steps from the same checkpoint, but it is shown with its log.
+last, lost = 0, []
+for i, l in enumerate(lines):
+    if l.startswith("start"):
+        step, job = int(l.split("step=")[1].split()[0]), l.split("job=")[1]
+        assert step == last, (i, l, "expected resume at", last, lines)
+        if i + 1 < len(lines) and lines[i + 1].startswith("start"):
+            lost.append(job)
+    elif l.startswith("sigterm"):
+        last = int(l.split("step=")[1])
+for job in lost:
+    print(f"test_slurm: NOTE: attempt {job} ended without a checkpoint; its log:")
+    for f in glob.glob(f"{sys.argv[3]}/*-{job}.log"):
+        print("".join("  " + x for x in open(f).readlines()[-15:]))
 print(f"test_slurm: long job interrupted {len(terms)}x at steps {terms}, resumed each time")
 PYEOF
 
