@@ -30,6 +30,8 @@ def training(run_dir):
     if not os.path.exists(os.path.join(run_dir, "done.json")):  # still training: its readable copy
         path = os.path.join(run_dir, "train.snapshot.h5")
     if not os.path.exists(path):
+        if os.path.exists(os.path.join(run_dir, "config.yaml")):  # just started: nothing written yet
+            return 0, [], None, float("nan")
         fail(f"{run_dir}: no {os.path.basename(path)}")
     with h5py.File(path, "r") as f:
         arr = np.asarray(f["/episodes/arrivals"][()], float)
