@@ -1,3 +1,3 @@
 # The DDPG navigator (docs/navigator.md): the results preset (Table II's DDPG) trained with the
-# navigator's training distribution, relabelling and checkpoint choice.
+# navigator's training distribution and checkpoint choice (relabelling stays off: navigator.yaml).
 base: [ddpg_results.yaml, navigator.yaml]

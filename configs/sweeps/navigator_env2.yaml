@@ -1,5 +1,5 @@
 # The navigators of results/navigator/ on env 2 (docs/navigator.md): DDPG and SAC with
-# tank-wide starts and targets, goal relabelling and the checkpoint chosen on validation pairs,
+# tank-wide starts and targets and the checkpoint chosen on validation pairs (no relabelling),
 # 4 training seeds, each flown on both Table II tests (100 trials) and the default success map.
 # Run it: scripts/workflow.sh configs/sweeps/navigator_env2.yaml OUT (docs/cluster.md).
 seeds: 4
