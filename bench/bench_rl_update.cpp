@@ -111,6 +111,33 @@ BENCHMARK_CAPTURE(BM_SacStage, actor_loss, SacStage::actor_loss)->Unit(benchmark
 BENCHMARK_CAPTURE(BM_SacStage, actor_adam, SacStage::actor_adam)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SacStage, polyak, SacStage::polyak)->Unit(benchmark::kMillisecond);
 
+// Adam and Polyak over n parameters on 1 or 2 threads (the agent's pool, GemmScratch::pool_ptr):
+// whether sharing them pays at a size. Below their thresholds (2 x Adam's kMinPieces pieces of
+// 1024, 2 x 32768 for Polyak) both run on one thread. Wall time: the point is the second thread.
+enum class Pass { polyak, adam };
+
+void BM_Pass(benchmark::State& state, Pass pass) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  huauv::rl::GemmScratch scratch;
+  scratch.set_threads(static_cast<int>(state.range(1)));
+  std::vector<float, Eigen::aligned_allocator<float>> a(n, 0.5f), b(n, 0.25f), grad(n, 1e-3f);
+  huauv::rl::Adam<float> opt({{a.data(), grad.data(), n}}, 1e-3);
+  auto run = [&] {
+    if (pass == Pass::polyak)
+      huauv::rl::polyak_update(a.data(), b.data(), n, 0.005, scratch.pool_ptr());
+    else
+      opt.step(scratch.pool_ptr());
+  };
+  for (int i = 0; i < 3; ++i) run();
+  for (auto _ : state) {
+    run();
+    benchmark::ClobberMemory();
+  }
+  state.counters["Melem/s"] = benchmark::Counter(static_cast<double>(n) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK_CAPTURE(BM_Pass, polyak, Pass::polyak)->ArgsProduct({{16384, 65536, 262144, 1 << 20}, {1, 2}})->UseRealTime();
+BENCHMARK_CAPTURE(BM_Pass, adam, Pass::adam)->ArgsProduct({{16384, 65536, 262144, 1 << 20}, {1, 2}})->UseRealTime();
+
 // C[512 x 256] = A[512 x 512] B[512 x 256]: the hidden-layer forward product.
 void BM_Gemm(benchmark::State& state) {
   const int m = 512, k = 512, n = 256;

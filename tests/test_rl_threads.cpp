@@ -1,20 +1,29 @@
 // Threads of the update arithmetic (GemmScratch::set_threads, Agent::set_threads): the pool runs
-// every part once, each on its own thread, and products and whole updates are bit-identical for
-// 1, 2 and 3 threads (C is split into whole rows or columns, never over k; rl/gemm.hpp).
+// every part once, each on its own thread, and products, the element-wise passes (Adam, Polyak,
+// a layer's bias and activation) and whole updates are bit-identical for 1, 2 and 3 threads (C
+// is split into whole rows or columns, never over k, rl/gemm.hpp; element-wise work into fixed
+// ranges, rl::parallel_ranges) and equal to the one-pass code they replace.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen AVX-512
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <atomic>
 #include <cstring>
+#include <mutex>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "common/rng.hpp"
 #include "rl_test_util.hpp"
+#include "rl/adam.hpp"
 #include "rl/agent.hpp"
+#include "rl/agent_util.hpp"
 #include "rl/gemm.hpp"
+#include "rl/mlp.hpp"
 #include "rl/serialize.hpp"
 #include "rl/thread_pool.hpp"
 
@@ -101,34 +110,289 @@ TEST(GemmThreads, BitIdenticalForEveryThreadCount) {
   EXPECT_EQ(cases, 48);
 }
 
-// Whole updates: the same agent (seed, transitions) on 1, 2 and 3 threads, and one that switches
-// from 1 to 2 threads half-way, end with the same bytes (weights, Adam, targets, RNGs, buffer).
-// Hidden 128 at batch 64 puts the large products above the one-thread cut-off (1 MFLOP).
-class AgentThreads : public ::testing::TestWithParam<Method> {};
+// ---- element-wise work ---------------------------------------------------------------------
+
+using Range = std::pair<std::size_t, std::size_t>;
+
+// The ranges parallel_ranges hands out, in order.
+std::vector<Range> ranges_of(ThreadPool* pool, std::size_t n, std::size_t min_len, std::size_t step, std::size_t first) {
+  std::mutex mu;
+  std::vector<Range> got;
+  parallel_ranges(pool, n, min_len, [&](std::size_t b, std::size_t e) {
+    std::lock_guard<std::mutex> lock(mu);
+    got.emplace_back(b, e);
+  }, step, first);
+  std::sort(got.begin(), got.end());
+  return got;
+}
+
+// The ranges tile [0, n) in order, inner boundaries at first + k step, each of at least min_len
+// elements, min(2 threads, whole steps / steps of min_len) of them (one below 2), the same every
+// time; one range f(0, n) without a pool.
+TEST(ParallelRanges, TileTheArrayAtTheAskedBoundaries) {
+  ThreadPool p2(2), p3(3);
+  struct Case { std::size_t n, min_len, step, first; };
+  const Case cases[] = {{0, 1, 1, 0},         {1, 1, 1, 0},         {100, 10, 1, 0},     {1000, 64, 16, 5},
+                        {70001, 32768, 16, 3}, {65536, 32768, 16, 0}, {65535, 32768, 16, 0}, {48, 10, 16, 15},
+                        {5, 1, 16, 9},         {102, 16, 1, 0},      {131072, 64, 1, 0}};
+  for (const Case& c : cases)
+    for (ThreadPool* pool : {static_cast<ThreadPool*>(nullptr), &p2, &p3}) {
+      const auto where = ::testing::Message() << "n " << c.n << " min " << c.min_len << " step " << c.step << " first "
+                                              << c.first << " threads " << (pool ? pool->size() : 1);
+      const std::vector<Range> r = ranges_of(pool, c.n, c.min_len, c.step, c.first);
+      const std::size_t units = c.n > c.first ? (c.n - c.first) / c.step : 0;
+      const std::size_t want = pool ? std::min<std::size_t>(2 * pool->size(), units / ((c.min_len + c.step - 1) / c.step)) : 1;
+      ASSERT_EQ(r.size(), want < 2 ? 1 : want) << where;
+      EXPECT_EQ(r.front().first, 0u) << where;
+      EXPECT_EQ(r.back().second, c.n) << where;
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        if (r.size() > 1) {
+          EXPECT_GE(r[i].second - r[i].first, c.min_len) << where << " range " << i;
+        }
+        if (i == 0) continue;
+        EXPECT_EQ(r[i].first, r[i - 1].second) << where << " range " << i;
+        EXPECT_GE(r[i].first, c.first) << where;
+        EXPECT_EQ((r[i].first - c.first) % c.step, 0u) << where << " range " << i;
+      }
+      for (int rep = 0; rep < 20; ++rep) ASSERT_EQ(ranges_of(pool, c.n, c.min_len, c.step, c.first), r) << where;
+    }
+}
+
+// A float array at `offset` floats past a 64-byte boundary, filled from rng.
+std::vector<float, Eigen::aligned_allocator<float>> random_array(Rng& rng, std::size_t n, std::size_t offset) {
+  std::vector<float, Eigen::aligned_allocator<float>> v(n + offset);
+  for (auto& x : v) x = static_cast<float>(rng.uniform(-1, 1));
+  return v;
+}
+
+// Polyak on 1, 2, 3 threads equals the one Eigen pass it replaces, to the bit, wherever target
+// and source start relative to 64 bytes (where its vector loop starts; rl::first_aligned_index).
+TEST(ElementwiseThreads, PolyakEqualsTheOnePassOnEveryThreadCount) {
+  using Arr = Eigen::Array<float, Eigen::Dynamic, 1>;
+  GemmScratch s2, s3;
+  s2.set_threads(2);
+  s3.set_threads(3);
+  ThreadPool* pools[] = {nullptr, s2.pool_ptr(), s3.pool_ptr()};
+  Rng rng(11);
+  for (std::size_t n : {std::size_t(1000), 2 * kPolyakMinLen + 1, std::size_t(200003)})
+    for (std::size_t toff : {0, 1, 5, 15})
+      for (std::size_t soff : {0, 3}) {
+        const auto t0 = random_array(rng, n, toff), src = random_array(rng, n, soff);
+        auto want = t0;
+        Eigen::Map<Arr> w(want.data() + toff, static_cast<Eigen::Index>(n));
+        w = 0.005f * Eigen::Map<const Arr>(src.data() + soff, static_cast<Eigen::Index>(n)) + 0.995f * w;
+        for (int t = 0; t < 3; ++t) {
+          auto got = t0;
+          polyak_update(got.data() + toff, src.data() + soff, n, 0.005, pools[t]);
+          ASSERT_EQ(std::memcmp(got.data(), want.data(), sizeof(float) * got.size()), 0)
+              << "n " << n << " offsets " << toff << "/" << soff << ", " << t + 1 << " threads";
+        }
+      }
+}
+
+// The Adam step as it was before the split: one pass over each block in pieces of 1024.
+struct ReferenceAdam {
+  std::vector<float> m, v;
+  int t = 0;
+  void step(const std::vector<std::pair<float*, const float*>>& blocks, const std::vector<std::size_t>& sizes,
+            double lr, float coef) {
+    using Arr = Eigen::Array<float, Eigen::Dynamic, 1>;
+    ++t;
+    const double bc1 = 1.0 - std::pow(0.9, t), bc2 = 1.0 - std::pow(0.999, t);
+    const float step_size = static_cast<float>(lr / bc1), inv_bc2_sqrt = static_cast<float>(1.0 / std::sqrt(bc2));
+    const float b1 = 0.9f, b2 = 0.999f, one_b1 = static_cast<float>(1.0 - 0.9), one_b2 = static_cast<float>(1.0 - 0.999);
+    const float eps = 1e-8f;
+    std::size_t off = 0;
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      for (std::size_t i = 0; i < sizes[k]; i += 1024) {
+        const auto len = static_cast<Eigen::Index>(std::min<std::size_t>(1024, sizes[k] - i));
+        Eigen::Map<Arr> p(blocks[k].first + i, len), mm(m.data() + off + i, len), vv(v.data() + off + i, len);
+        const auto g = Eigen::Map<const Arr>(blocks[k].second + i, len) * coef;
+        mm = b1 * mm + one_b1 * g;
+        vv = b2 * vv + one_b2 * g.square();
+        p -= step_size * mm / (vv.sqrt() * inv_bc2_sqrt + eps);
+      }
+      off += sizes[k];
+    }
+  }
+};
+
+// Adam over two blocks of odd sizes (the second starting 7 floats past 64 bytes), with and
+// without clipping, on 1, 2, 3 threads: parameters and both moments equal the one-pass step's
+// to the bit after each of three steps.
+TEST(ElementwiseThreads, AdamEqualsTheOnePassStepOnEveryThreadCount) {
+  const std::size_t na = 70001, nb = 33333, ob = 7;
+  ASSERT_GE((na + nb) / Adam<float>::kChunk, 4 * Adam<float>::kMinPieces);  // split 4 ways on 2 threads
+  GemmScratch s2, s3;
+  s2.set_threads(2);
+  s3.set_threads(3);
+  ThreadPool* pools[] = {nullptr, s2.pool_ptr(), s3.pool_ptr()};
+  for (double clip : {0.0, 0.5}) {
+    Rng rng(12);
+    auto ga = random_array(rng, na, 0), gb = random_array(rng, nb, ob);  // refilled every step
+    const auto pa0 = random_array(rng, na, 0), pb0 = random_array(rng, nb, ob);
+    auto ra = pa0, rb = pb0;
+    ReferenceAdam ref{std::vector<float>(na + nb, 0.0f), std::vector<float>(na + nb, 0.0f)};
+    std::vector<float, Eigen::aligned_allocator<float>> xa[3], xb[3];
+    std::vector<Adam<float>> opts;
+    for (int t = 0; t < 3; ++t) {
+      xa[t] = pa0;
+      xb[t] = pb0;
+      opts.emplace_back(std::vector<Adam<float>::Block>{{xa[t].data(), ga.data(), na}, {xb[t].data() + ob, gb.data() + ob, nb}},
+                        1e-3, clip);
+    }
+    for (int step = 0; step < 3; ++step) {
+      for (auto& x : ga) x = static_cast<float>(rng.uniform(-1, 1));
+      for (auto& x : gb) x = static_cast<float>(rng.uniform(-1, 1));
+      float coef = 1.0f;
+      if (clip > 0) {
+        const double c = clip / (opts[0].grad_norm() + 1e-6);
+        ASSERT_LT(c, 1.0);  // clipping is on
+        coef = static_cast<float>(c);
+      }
+      ref.step({{ra.data(), ga.data()}, {rb.data() + ob, gb.data() + ob}}, {na, nb}, 1e-3, coef);
+      for (int t = 0; t < 3; ++t) {
+        opts[static_cast<std::size_t>(t)].step(pools[t]);
+        const auto where = ::testing::Message() << "clip " << clip << " step " << step << ", " << t + 1 << " threads";
+        ASSERT_EQ(std::memcmp(xa[t].data(), ra.data(), sizeof(float) * na), 0) << where;
+        ASSERT_EQ(std::memcmp(xb[t].data(), rb.data(), sizeof(float) * (nb + ob)), 0) << where;
+        ASSERT_EQ(std::memcmp(opts[static_cast<std::size_t>(t)].first_moment(), ref.m.data(), sizeof(float) * (na + nb)), 0) << where;
+        ASSERT_EQ(std::memcmp(opts[static_cast<std::size_t>(t)].second_moment(), ref.v.data(), sizeof(float) * (na + nb)), 0) << where;
+      }
+    }
+  }
+}
+
+// A network's forward and backward as they were before the split: the bias and activation in
+// one Eigen pass per layer, ReLU's derivative in one pass, the bias gradient summed column by
+// column; the products through the same gemm on one thread.
+template <class Net>
+void reference_forward(const Net& net, Eigen::MatrixXf* h, int n, GemmScratch& s) {
+  for (int l = 0; l < net.num_layers(); ++l) {
+    const int in = net.layer_in(l), out = net.layer_out(l);
+    gemm(Op::N, Op::N, out, n, in, net.params() + net.weight_offset(l), out, h[l].data(), in, h[l + 1].data(), out, false, s);
+    auto y = h[l + 1].leftCols(n);
+    const auto b = net.bias(l);
+    switch (net.activation(l)) {
+      case Activation::identity: y.colwise() += b; break;
+      case Activation::relu: y = (y.colwise() + b).cwiseMax(0.0f); break;
+      case Activation::tanh: y = (y.colwise() + b).array().tanh().matrix(); break;
+    }
+  }
+}
+
+template <class Net>
+void reference_backward(const Net& net, Eigen::MatrixXf* h, Eigen::MatrixXf* g, std::vector<float>& grads, int n,
+                        bool accumulate, int dx_begin, int dx_end, GemmScratch& s) {
+  for (int l = net.num_layers() - 1; l >= 0; --l) {
+    const int in = net.layer_in(l), out = net.layer_out(l);
+    auto dz = g[l + 1].leftCols(n);
+    const auto y = h[l + 1].leftCols(n);
+    switch (net.activation(l)) {
+      case Activation::identity: break;
+      case Activation::relu: dz = (y.array() > 0.0f).select(dz.array(), 0.0f).matrix(); break;
+      case Activation::tanh: dz.array() *= (1.0f - y.array().square()); break;
+    }
+    gemm(Op::N, Op::T, out, in, n, g[l + 1].data(), out, h[l].data(), in, grads.data() + net.weight_offset(l), out,
+         accumulate, s);
+    Eigen::Map<Eigen::VectorXf> db(grads.data() + net.bias_offset(l), out);
+    if (!accumulate) db.setZero();
+    for (int j = 0; j < n; ++j) db += dz.col(j);
+    if (l > 0)
+      gemm(Op::T, Op::N, in, n, out, net.params() + net.weight_offset(l), out, g[l + 1].data(), out, g[l].data(), in,
+           false, s);
+    else
+      gemm(Op::T, Op::N, dx_end - dx_begin, n, out, net.params() + net.weight_offset(l) + std::size_t(dx_begin) * out, out,
+           g[l + 1].data(), out, g[0].data() + dx_begin, in, false, s);
+  }
+}
+
+// Networks with 512-wide ReLU layers at batch 256 (each layer's forward split in 4 ranges of
+// columns on 2 and 3 threads), identity and tanh outputs: forward outputs, weight and bias
+// gradients (written, then accumulated) and the input gradient on 1, 2, 3 threads equal the
+// code before to the bit.
+TEST(ElementwiseThreads, LayersEqualTheOnePassCodeOnEveryThreadCount) {
+  const int n = 256;
+  ASSERT_GE(std::size_t(512) * n, 4 * kMinRangeElems);
+  for (Activation out_act : {Activation::identity, Activation::tanh}) {
+    Mlp<float> net({29, 512, 512, out_act == Activation::tanh ? 3 : 1}, Activation::relu, out_act);
+    Rng rng(13);
+    net.init(rng);
+    const int L = net.num_layers();
+    const Eigen::MatrixXf x = random_matrix(rng, 29, n), gout = random_matrix(rng, net.out_dim(), n);
+    // reference
+    GemmScratch s1;
+    std::vector<Eigen::MatrixXf> h, g;
+    for (int l = 0; l <= L; ++l) {
+      const int rows = l == 0 ? 29 : net.layer_out(l - 1);
+      h.emplace_back(Eigen::MatrixXf::Zero(rows, n));
+      g.emplace_back(Eigen::MatrixXf::Zero(rows, n));
+    }
+    h[0] = x;
+    std::vector<float> want(net.num_params(), 0.0f);
+    reference_forward(net, h.data(), n, s1);
+    const Eigen::MatrixXf want_out = h[L];
+    for (int pass = 0; pass < 2; ++pass) {
+      g[L] = gout;
+      reference_backward(net, h.data(), g.data(), want, n, pass == 1, 26, 29, s1);
+    }
+    for (int t = 1; t <= 3; ++t) {
+      GemmScratch s;
+      s.set_threads(t);
+      MlpWorkspace<float> ws(net, n, &s);
+      Mlp<float> got = net;
+      got.zero_grads();
+      ws.input(n) = x;
+      got.forward(ws, n);
+      const auto where = ::testing::Message() << "output " << net.out_dim() << ", " << t << " threads";
+      ASSERT_EQ(Eigen::MatrixXf(ws.output(n)), want_out) << where;
+      for (int pass = 0; pass < 2; ++pass) {
+        ws.grad_output(n) = gout;
+        got.backward(ws, n, /*param_grads=*/true, /*accumulate=*/pass == 1, 26, 29);
+      }
+      ASSERT_EQ(std::memcmp(got.grads(), want.data(), sizeof(float) * want.size()), 0) << where;
+      ASSERT_EQ(Eigen::MatrixXf(ws.grad_input(n).bottomRows(3)), g[0].bottomRows(3)) << where;
+    }
+  }
+}
+
+// Whole updates, in fp32 and (where the CPU has AVX512_BF16) bf16: the same agent (seed,
+// transitions) on 1, 2 and 3 threads, and one that switches from 1 to 2 threads half-way, end
+// with the same bytes (weights, Adam moments, targets, RNGs, buffer). 256-wide layers at batch
+// 256 put every large product above the one-thread cut-off (1 MFLOP) and the hidden layers'
+// forward passes, both Adams and Polyak above their element-wise thresholds (checked here).
+class AgentThreads : public ::testing::TestWithParam<std::tuple<Method, Precision>> {};
 
 TEST_P(AgentThreads, UpdatesAreBitIdenticalForEveryThreadCount) {
+  const auto [method, precision] = GetParam();
+  if (precision == Precision::bf16 && !gemm_bf16_available()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
   AgentParams p;
-  p.actor_hidden = {128, 128};
-  p.critic_hidden = {128, 128};
-  p.batch_size = 64;
+  p.actor_hidden = {256, 256};
+  p.critic_hidden = {256, 256};
+  p.batch_size = 256;
   p.buffer_size = 1000;
   p.warmup = 100;
+  p.precision = precision;
   const int obs = 26, act = 3;
+  const std::size_t actor_params = (obs + 1) * 256 + 257 * 256 + 257 * act;
+  ASSERT_GE(std::size_t(256) * p.batch_size, 2 * kMinRangeElems);
+  ASSERT_GE(actor_params / Adam<float>::kChunk, 2 * Adam<float>::kMinPieces);
+  ASSERT_GE(actor_params, 2 * kPolyakMinLen);
   auto run = [&](int threads, int switch_to) {
-    auto agent = make_agent(GetParam(), p, obs, act, 9);
+    auto agent = make_agent(method, p, obs, act, 9);
     agent->set_threads(threads);
     Rng rng(4);
     std::vector<float> s(obs), a(act), s2(obs);
     int updates = 0;
-    for (int i = 0; i < 125; ++i) {
+    for (int i = 0; i < 112; ++i) {
       for (auto& x : s) x = static_cast<float>(rng.uniform(-1, 1));
       for (auto& x : s2) x = static_cast<float>(rng.uniform(-1, 1));
       agent->act(s.data(), a.data(), true);
       agent->store(s.data(), a.data(), static_cast<float>(rng.uniform(-1, 1)), s2.data(), rng.uniform() < 0.1);
       updates += agent->update().updated;
-      if (i == 112 && switch_to) agent->set_threads(switch_to);
+      if (i == 106 && switch_to) agent->set_threads(switch_to);
     }
-    EXPECT_EQ(updates, 25);  // from the 101st transition on
+    EXPECT_EQ(updates, 12);  // from the 101st transition on
     ByteWriter w;
     agent->save(w);
     return w.take();
@@ -139,7 +403,12 @@ TEST_P(AgentThreads, UpdatesAreBitIdenticalForEveryThreadCount) {
   EXPECT_EQ(run(1, 2), one);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllMethods, AgentThreads, ::testing::Values(Method::ddpg, Method::sac, Method::td3),
-                         [](const auto& info) { return std::string(method_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(AllMethods, AgentThreads,
+                         ::testing::Combine(::testing::Values(Method::ddpg, Method::sac, Method::td3),
+                                            ::testing::Values(Precision::fp32, Precision::bf16)),
+                         [](const auto& info) {
+                           return std::string(method_name(std::get<0>(info.param))) + "_" +
+                                  precision_name(std::get<1>(info.param));
+                         });
 
 }  // namespace

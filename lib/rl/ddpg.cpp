@@ -163,12 +163,12 @@ UpdateStats Ddpg::update_on(const ReplayBatch& b) {
   nets_->targets(b.s2.data(), b.r.data(), b.done.data(), n, static_cast<float>(p_.gamma), y_.data());
   float mean_q = 0;
   st.critic_loss = nets_->critic_loss(b.s.data(), b.a.data(), y_.data(), n, loss_, &mean_q);
-  critic_opt_.step();
+  critic_opt_.step(nets_->pool());
   st.actor_loss = nets_->actor_loss(b.s.data(), n);
-  actor_opt_.step();
+  actor_opt_.step(nets_->pool());
   // Alg. 1: theta' <- tau theta + (1 - tau) theta' for both targets.
-  polyak_update(nets_->critic_target.params(), nets_->critic.params(), nets_->critic.num_params(), tau_);
-  polyak_update(nets_->actor_target.params(), nets_->actor.params(), nets_->actor.num_params(), tau_);
+  polyak_update(nets_->critic_target.params(), nets_->critic.params(), nets_->critic.num_params(), tau_, nets_->pool());
+  polyak_update(nets_->actor_target.params(), nets_->actor.params(), nets_->actor.num_params(), tau_, nets_->pool());
   ++updates_;
   st.mean_q = mean_q;
   st.updated = true;

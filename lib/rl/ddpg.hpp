@@ -36,6 +36,8 @@ class DdpgLearner {
   int act_dim() const { return act_dim_; }
   // The GEMMs' threads (GemmScratch::set_threads): results are the same for every count.
   void set_threads(int threads) { scratch_->set_threads(threads); }
+  // Those threads for the element-wise work of the update (Adam, Polyak), or nullptr for one.
+  ThreadPool* pool() { return scratch_->pool_ptr(); }
 
   Mlp<T> actor, critic, actor_target, critic_target;
 

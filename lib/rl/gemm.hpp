@@ -46,6 +46,8 @@ class GemmScratch {
   void set_threads(int threads);
   int threads() const { return static_cast<int>(parts_.size()) + 1; }
   ThreadPool& pool() { return *pool_; }
+  // The pool, or nullptr on one thread (for the element-wise work: parallel_ranges).
+  ThreadPool* pool_ptr() { return pool_.get(); }
   // fp32 (default) or bf16; the thread slots follow. bf16 throws std::invalid_argument unless
   // gemm_bf16_available().
   void set_precision(GemmPrecision p);

@@ -21,10 +21,16 @@
 
 #include "common/rng.hpp"
 #include "rl/gemm.hpp"
+#include "rl/thread_pool.hpp"
 
 namespace huauv::rl {
 
 enum class Activation { identity, relu, tanh };
+
+// Forward passes share a layer's bias and activation over the workspace's threads in column
+// ranges of at least this many elements (smaller layers, e.g. the output layers and batch-1
+// acting, stay on one thread; docs/findings.md, Threads).
+constexpr std::size_t kMinRangeElems = 32768;
 
 template <class T>
 using AlignedVector = std::vector<T, Eigen::aligned_allocator<T>>;
@@ -195,11 +201,20 @@ void Mlp<T>::forward(MlpWorkspace<T>& ws, int n) const {
     gemm(Op::N, Op::N, out, n, in, params_.data() + w_off_[l], out, x.data(), in, y.data(), out,
          false, ws.scratch());
     const auto b = bias(l);
-    switch (activation(l)) {
-      case Activation::identity: y.colwise() += b; break;
-      case Activation::relu: y = (y.colwise() + b).cwiseMax(T(0)); break;
-      case Activation::tanh: y = (y.colwise() + b).array().tanh().matrix(); break;
+    if (activation(l) == Activation::tanh) {
+      // one pass, as before (tanh is only the 3-wide output layers')
+      y = (y.colwise() + b).array().tanh().matrix();
+      continue;
     }
+    // by columns; add and max are exact, so any split gives the same bits
+    auto cols = [&](std::size_t j0, std::size_t j1) {
+      auto ys = y.middleCols(static_cast<Eigen::Index>(j0), static_cast<Eigen::Index>(j1 - j0));
+      if (activation(l) == Activation::relu)
+        ys = (ys.colwise() + b).cwiseMax(T(0));
+      else
+        ys.colwise() += b;
+    };
+    parallel_ranges(ws.scratch().pool_ptr(), static_cast<std::size_t>(n), (kMinRangeElems + out - 1) / out, cols);
   }
 }
 
@@ -212,19 +227,32 @@ void Mlp<T>::backward(MlpWorkspace<T>& ws, int n, bool param_grads, bool accumul
     const int in = layer_in(l), out = layer_out(l);
     auto dz = ws.g(l + 1, n);  // dL/dh_{l+1} -> dL/dz in place
     const auto y = ws.h(l + 1, n);
-    switch (activation(l)) {
-      case Activation::identity: break;
-      case Activation::relu: dz = (y.array() > T(0)).select(dz.array(), T(0)).matrix(); break;
-      case Activation::tanh: dz.array() *= (T(1) - y.array().square()); break;
+    if (activation(l) == Activation::tanh) dz.array() *= (T(1) - y.array().square());  // one pass, as before
+    // ReLU's derivative and dL/db = sum over the batch of dz (in column order), in one pass on
+    // this thread: split by rows it ran slower than one pass (docs/findings.md, Threads). Plain
+    // loops: the same operations as Eigen's `db += dz.col(j)` per column, at less cost.
+    const bool relu = activation(l) == Activation::relu;
+    if (param_grads && !accumulate) bias_grad(l).setZero();
+    T* __restrict db = grads_.data() + b_off_[l];
+    for (int j = 0; j < n && (relu || param_grads); ++j) {
+      T* __restrict d = dz.data() + static_cast<std::size_t>(j) * out;
+      const T* __restrict yj = y.data() + static_cast<std::size_t>(j) * out;
+      if (relu && param_grads) {
+        for (int i = 0; i < out; ++i) {
+          const T v = yj[i] > T(0) ? d[i] : T(0);
+          d[i] = v;
+          db[i] += v;
+        }
+      } else if (relu) {
+        for (int i = 0; i < out; ++i) d[i] = yj[i] > T(0) ? d[i] : T(0);
+      } else {
+        for (int i = 0; i < out; ++i) db[i] += d[i];
+      }
     }
-    if (param_grads) {
-      // dL/dW = dz h_l^T, dL/db = sum over the batch of dz.
-      gemm(Op::N, Op::T, out, in, n, dz.data(), out, ws.h(l, n).data(), in,
-           grads_.data() + w_off_[l], out, accumulate, ws.scratch());
-      auto db = bias_grad(l);
-      if (!accumulate) db.setZero();
-      for (int j = 0; j < n; ++j) db += dz.col(j);  // fixed summation order over the batch
-    }
+    // dL/dW = dz h_l^T
+    if (param_grads)
+      gemm(Op::N, Op::T, out, in, n, dz.data(), out, ws.h(l, n).data(), in, grads_.data() + w_off_[l], out,
+           accumulate, ws.scratch());
     // dL/dh_l = W^T dz (only the requested rows for the input layer).
     if (l > 0) {
       gemm(Op::T, Op::N, in, n, out, params_.data() + w_off_[l], out, dz.data(), out,

@@ -269,11 +269,11 @@ UpdateStats Sac::update_on(const ReplayBatch& b, const float* eps, const float* 
   nets_->targets(b.s2.data(), eps2, b.r.data(), b.done.data(), n, alpha, static_cast<float>(p_.gamma), y_.data());
   float mean_q = 0;
   st.critic_loss = nets_->critic_loss(b.s.data(), b.a.data(), y_.data(), n, loss_, &mean_q);
-  critic_opt_.step();
+  critic_opt_.step(nets_->pool());
   // Policy step (phi <- phi - lambda_pi grad J_pi(phi)).
   float mean_logp = 0;
   st.actor_loss = nets_->actor_loss(b.s.data(), eps, n, alpha, &mean_logp);
-  actor_opt_.step();
+  actor_opt_.step(nets_->pool());
   // Temperature step (alpha <- alpha - lambda grad J(alpha)), Sec. 5; alpha_lr 0: fixed alpha
   // (the original SAC, Haarnoja et al. 2018a).
   if (p_.alpha_lr > 0.0) {
@@ -281,8 +281,8 @@ UpdateStats Sac::update_on(const ReplayBatch& b, const float* eps, const float* 
     alpha_opt_.step();
   }
   // Target step theta'_i <- tau theta_i + (1 - tau) theta'_i.
-  polyak_update(nets_->q1_target.params(), nets_->q1.params(), nets_->q1.num_params(), tau_);
-  polyak_update(nets_->q2_target.params(), nets_->q2.params(), nets_->q2.num_params(), tau_);
+  polyak_update(nets_->q1_target.params(), nets_->q1.params(), nets_->q1.num_params(), tau_, nets_->pool());
+  polyak_update(nets_->q2_target.params(), nets_->q2.params(), nets_->q2.num_params(), tau_, nets_->pool());
   ++updates_;
   st.alpha = alpha;
   st.mean_log_prob = mean_logp;

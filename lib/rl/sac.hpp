@@ -46,6 +46,8 @@ class SacLearner {
   // thread each, and the actor's products are split over all of them. Results are the same for
   // every count (each critic computes what it computes alone; GemmScratch::set_threads).
   void set_threads(int threads) { scratch_->set_threads(threads); }
+  // Those threads for the element-wise work of the update (Adam, Polyak), or nullptr for one.
+  ThreadPool* pool() { return scratch_->pool_ptr(); }
 
   Mlp<T> actor, q1, q2, q1_target, q2_target;
 

@@ -168,15 +168,15 @@ UpdateStats Td3::update_on(const ReplayBatch& b, const float* target_noise) {
   nets_->targets(b.s2.data(), target_noise, b.r.data(), b.done.data(), n, static_cast<float>(p_.gamma), y_.data());
   float mean_q = 0;
   st.critic_loss = nets_->critic_loss(b.s.data(), b.a.data(), y_.data(), n, loss_, &mean_q);
-  critic_opt_.step();
+  critic_opt_.step(nets_->pool());
   ++updates_;
   // Alg. 1: "if t mod d then" update the actor and all targets.
   if (updates_ % p_.policy_delay == 0) {
     last_actor_loss_ = nets_->actor_loss(b.s.data(), n);
-    actor_opt_.step();
-    polyak_update(nets_->q1_target.params(), nets_->q1.params(), nets_->q1.num_params(), tau_);
-    polyak_update(nets_->q2_target.params(), nets_->q2.params(), nets_->q2.num_params(), tau_);
-    polyak_update(nets_->actor_target.params(), nets_->actor.params(), nets_->actor.num_params(), tau_);
+    actor_opt_.step(nets_->pool());
+    polyak_update(nets_->q1_target.params(), nets_->q1.params(), nets_->q1.num_params(), tau_, nets_->pool());
+    polyak_update(nets_->q2_target.params(), nets_->q2.params(), nets_->q2.num_params(), tau_, nets_->pool());
+    polyak_update(nets_->actor_target.params(), nets_->actor.params(), nets_->actor.num_params(), tau_, nets_->pool());
   }
   st.actor_loss = last_actor_loss_;
   st.mean_q = mean_q;
