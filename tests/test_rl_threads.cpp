@@ -6,11 +6,15 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen AVX-512
 
 #include <gtest/gtest.h>
+#include <immintrin.h>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <tuple>
@@ -159,125 +163,207 @@ TEST(ParallelRanges, TileTheArrayAtTheAskedBoundaries) {
 }
 
 // A float array at `offset` floats past a 64-byte boundary, filled from rng.
-std::vector<float, Eigen::aligned_allocator<float>> random_array(Rng& rng, std::size_t n, std::size_t offset) {
-  std::vector<float, Eigen::aligned_allocator<float>> v(n + offset);
+using FloatArray = std::vector<float, Eigen::aligned_allocator<float>>;
+FloatArray random_array(Rng& rng, std::size_t n, std::size_t offset) {
+  FloatArray v(n + offset);
   for (auto& x : v) x = static_cast<float>(rng.uniform(-1, 1));
   return v;
 }
 
-// Polyak on 1, 2, 3 threads equals the one Eigen pass it replaces, to the bit, wherever target
-// and source start relative to 64 bytes (where its vector loop starts; rl::first_aligned_index).
-TEST(ElementwiseThreads, PolyakEqualsTheOnePassOnEveryThreadCount) {
-  using Arr = Eigen::Array<float, Eigen::Dynamic, 1>;
+// No pool (one thread), and pools of 2 and 3 threads.
+struct Pools {
   GemmScratch s2, s3;
-  s2.set_threads(2);
-  s3.set_threads(3);
-  ThreadPool* pools[] = {nullptr, s2.pool_ptr(), s3.pool_ptr()};
+  Pools() {
+    s2.set_threads(2);
+    s3.set_threads(3);
+  }
+  ThreadPool* operator[](int threads) { return threads == 1 ? nullptr : threads == 2 ? s2.pool_ptr() : s3.pool_ptr(); }
+};
+
+// The references are plain serial loops, element by element, written from the formulas (not
+// the library's Eigen expressions); every array is compared whole, so a range that is run
+// twice, skipped or cut off by one shows. The cases include lengths below each threshold (one
+// range on every thread count) and lengths no range count divides; the ranges_of asserts keep
+// the cases split as intended if a threshold moves.
+//
+// Bit for bit, they must round as the library's build does, and they spell that out for the
+// default build on an AVX-512 CPU (-march=native, GCC): GCC fuses a product and the sum that
+// takes it into one FMA (its default -ffp-contract=fast; for Eigen's a * x + b * y the product
+// b * y, the one it evaluates first), and Eigen 3.4 takes the square root of a 16-float packet
+// as rsqrt14 and one Newton step (EIGEN_FAST_MATH), of a head or tail element as std::sqrt.
+// In other builds the threads are checked against the library's one-thread pass instead.
+#if defined(__AVX512F__) && defined(__FMA__) && defined(__GNUC__) && !defined(__clang__) && EIGEN_FAST_MATH
+constexpr bool kPlainRefs = true;
+// Eigen's psqrt<Packet16f>, one lane (0 below FLT_MIN, as Eigen flushes).
+float packet_sqrt(float x) {
+  const float r = _mm_cvtss_f32(_mm_rsqrt14_ss(_mm_setzero_ps(), _mm_set_ss(x)));
+  const float y = x * (r * std::fma(x * -0.5f, r * r, 1.5f));
+  return x < std::numeric_limits<float>::min() ? 0.0f : y;
+}
+#else
+constexpr bool kPlainRefs = false;
+float packet_sqrt(float x) { return std::sqrt(x); }
+#endif
+
+// theta' <- tau theta + (1 - tau) theta'
+void plain_polyak(float* t, const float* s, std::size_t n, float a, float b) {
+  for (std::size_t i = 0; i < n; ++i) t[i] = std::fma(b, t[i], a * s[i]);
+}
+
+// Polyak on 1, 2, 3 threads, wherever target and source start relative to 64 bytes (where
+// Eigen's vector loop starts; rl::first_aligned_index).
+TEST(ElementwiseThreads, PolyakEqualsAPlainLoopOnEveryThreadCount) {
+  Pools pools;
   Rng rng(11);
-  for (std::size_t n : {std::size_t(1000), 2 * kPolyakMinLen + 1, std::size_t(200003)})
+  const std::size_t m = kPolyakMinLen;
+  auto split = [&](std::size_t n, int t, std::size_t first) { return ranges_of(pools[t], n, m, 16, first).size(); };
+  for (std::size_t first : {0, 15}) {  // target 64-byte aligned, or 1 float past
+    ASSERT_EQ(split(2 * m - 1, 3, first), 1u);  // below: one range
+    ASSERT_EQ(split(3 * m + 40, 2, first), 3u);  // 3 uneven ranges on 2 threads
+    ASSERT_EQ(split(200003, 3, first), 6u);
+  }
+  for (std::size_t n : {std::size_t(1), std::size_t(1000), 2 * m - 1, 2 * m, 3 * m + 40, std::size_t(200003)})
     for (std::size_t toff : {0, 1, 5, 15})
       for (std::size_t soff : {0, 3}) {
         const auto t0 = random_array(rng, n, toff), src = random_array(rng, n, soff);
         auto want = t0;
-        Eigen::Map<Arr> w(want.data() + toff, static_cast<Eigen::Index>(n));
-        w = 0.005f * Eigen::Map<const Arr>(src.data() + soff, static_cast<Eigen::Index>(n)) + 0.995f * w;
-        for (int t = 0; t < 3; ++t) {
+        if (kPlainRefs)
+          plain_polyak(want.data() + toff, src.data() + soff, n, 0.005f, 0.995f);
+        else
+          polyak_update(want.data() + toff, src.data() + soff, n, 0.005, nullptr);
+        for (int t = 1; t <= 3; ++t) {
           auto got = t0;
           polyak_update(got.data() + toff, src.data() + soff, n, 0.005, pools[t]);
           ASSERT_EQ(std::memcmp(got.data(), want.data(), sizeof(float) * got.size()), 0)
-              << "n " << n << " offsets " << toff << "/" << soff << ", " << t + 1 << " threads";
+              << "n " << n << " offsets " << toff << "/" << soff << ", " << t << " threads";
         }
       }
 }
 
-// The Adam step as it was before the split: one pass over each block in pieces of 1024.
-struct ReferenceAdam {
+// Adam (defaults beta 0.9, 0.999, eps 1e-8) over the concatenated blocks, with the gradients
+// scaled by coef (the clipping coefficient, or 1). The square root as Eigen's packets take it
+// where the library's pieces of kChunk have their 64-byte aligned packets of 16 (that piece
+// and packet layout is where the rounding can differ, so the reference needs it too).
+struct PlainAdam {
   std::vector<float> m, v;
   int t = 0;
   void step(const std::vector<std::pair<float*, const float*>>& blocks, const std::vector<std::size_t>& sizes,
             double lr, float coef) {
-    using Arr = Eigen::Array<float, Eigen::Dynamic, 1>;
     ++t;
-    const double bc1 = 1.0 - std::pow(0.9, t), bc2 = 1.0 - std::pow(0.999, t);
-    const float step_size = static_cast<float>(lr / bc1), inv_bc2_sqrt = static_cast<float>(1.0 / std::sqrt(bc2));
+    const float step_size = static_cast<float>(lr / (1.0 - std::pow(0.9, t)));
+    const float inv_bc2_sqrt = static_cast<float>(1.0 / std::sqrt(1.0 - std::pow(0.999, t)));
     const float b1 = 0.9f, b2 = 0.999f, one_b1 = static_cast<float>(1.0 - 0.9), one_b2 = static_cast<float>(1.0 - 0.999);
-    const float eps = 1e-8f;
+    const std::size_t piece = Adam<float>::kChunk;
     std::size_t off = 0;
     for (std::size_t k = 0; k < blocks.size(); ++k) {
-      for (std::size_t i = 0; i < sizes[k]; i += 1024) {
-        const auto len = static_cast<Eigen::Index>(std::min<std::size_t>(1024, sizes[k] - i));
-        Eigen::Map<Arr> p(blocks[k].first + i, len), mm(m.data() + off + i, len), vv(v.data() + off + i, len);
-        const auto g = Eigen::Map<const Arr>(blocks[k].second + i, len) * coef;
-        mm = b1 * mm + one_b1 * g;
-        vv = b2 * vv + one_b2 * g.square();
-        p -= step_size * mm / (vv.sqrt() * inv_bc2_sqrt + eps);
+      const std::size_t head = (64 - reinterpret_cast<std::uintptr_t>(blocks[k].first) % 64) % 64 / sizeof(float);
+      for (std::size_t i = 0; i < sizes[k]; ++i) {
+        const float g = blocks[k].second[i] * coef;
+        float& mi = m[off + i];
+        float& vi = v[off + i];
+        mi = std::fma(one_b1, g, b1 * mi);
+        vi = std::fma(one_b2, g * g, b2 * vi);
+        const std::size_t q = i % piece, len = std::min(piece, sizes[k] - i / piece * piece);
+        const std::size_t h = std::min(head, len), end = h + (len - h) / 16 * 16;
+        const float root = q >= h && q < end ? packet_sqrt(vi) : std::sqrt(vi);
+        blocks[k].first[i] -= step_size * mi / std::fma(root, inv_bc2_sqrt, 1e-8f);
       }
       off += sizes[k];
     }
   }
 };
 
-// Adam over two blocks of odd sizes (the second starting 7 floats past 64 bytes), with and
-// without clipping, on 1, 2, 3 threads: parameters and both moments equal the one-pass step's
-// to the bit after each of three steps.
-TEST(ElementwiseThreads, AdamEqualsTheOnePassStepOnEveryThreadCount) {
-  const std::size_t na = 70001, nb = 33333, ob = 7;
-  ASSERT_GE((na + nb) / Adam<float>::kChunk, 4 * Adam<float>::kMinPieces);  // split 4 ways on 2 threads
-  GemmScratch s2, s3;
-  s2.set_threads(2);
-  s3.set_threads(3);
-  ThreadPool* pools[] = {nullptr, s2.pool_ptr(), s3.pool_ptr()};
-  for (double clip : {0.0, 0.5}) {
-    Rng rng(12);
-    auto ga = random_array(rng, na, 0), gb = random_array(rng, nb, ob);  // refilled every step
-    const auto pa0 = random_array(rng, na, 0), pb0 = random_array(rng, nb, ob);
-    auto ra = pa0, rb = pb0;
-    ReferenceAdam ref{std::vector<float>(na + nb, 0.0f), std::vector<float>(na + nb, 0.0f)};
-    std::vector<float, Eigen::aligned_allocator<float>> xa[3], xb[3];
-    std::vector<Adam<float>> opts;
-    for (int t = 0; t < 3; ++t) {
-      xa[t] = pa0;
-      xb[t] = pb0;
-      opts.emplace_back(std::vector<Adam<float>::Block>{{xa[t].data(), ga.data(), na}, {xb[t].data() + ob, gb.data() + ob, nb}},
-                        1e-3, clip);
-    }
-    for (int step = 0; step < 3; ++step) {
-      for (auto& x : ga) x = static_cast<float>(rng.uniform(-1, 1));
-      for (auto& x : gb) x = static_cast<float>(rng.uniform(-1, 1));
-      float coef = 1.0f;
-      if (clip > 0) {
-        const double c = clip / (opts[0].grad_norm() + 1e-6);
-        ASSERT_LT(c, 1.0);  // clipping is on
-        coef = static_cast<float>(c);
+// Adam on 1, 2, 3 threads, with and without clipping: parameters and both moments equal the
+// plain loop's to the bit after each of three steps. Blocks of odd sizes, one shorter than a
+// piece, the second starting 7 floats past 64 bytes.
+TEST(ElementwiseThreads, AdamEqualsAPlainLoopOnEveryThreadCount) {
+  Pools pools;
+  const std::size_t piece = Adam<float>::kChunk, min = Adam<float>::kMinPieces;
+  const std::vector<std::size_t> cases[] = {
+      {5, 1500},                  // 3 pieces: below the split
+      {2 * min * piece - 1},      // one piece short of 2 ranges: one
+      {2 * min * piece},          // 2 ranges on 2 and 3 threads
+      {70001, 33333},             // 102 pieces: 4 ranges on 2 threads, 6 on 3
+      {300, 50000, 1, 40000}};    // 91 pieces: 4 and 5 uneven ranges
+  auto split = [&](std::size_t pieces, int t) { return ranges_of(pools[t], pieces, min, 1, 0).size(); };
+  ASSERT_EQ(split(3, 3), 1u);
+  ASSERT_EQ(split(2 * min - 1, 3), 1u);
+  ASSERT_EQ(split(2 * min, 3), 2u);
+  ASSERT_EQ(split(102, 3), 6u);
+  ASSERT_EQ(split(91, 2), 4u);
+  ASSERT_EQ(split(91, 3), 5u);
+  for (const auto& sizes : cases)
+    for (double clip : {0.0, 0.5}) {
+      const std::size_t nb = sizes.size(), ob = 7;
+      std::size_t total = 0;
+      for (auto n : sizes) total += n;
+      auto at = [&](std::size_t k) { return k == 1 ? ob : 0; };
+      Rng rng(12);
+      std::vector<FloatArray> grads, p0;
+      for (std::size_t k = 0; k < nb; ++k) {
+        grads.push_back(random_array(rng, sizes[k], at(k)));  // refilled every step
+        p0.push_back(random_array(rng, sizes[k], at(k)));
       }
-      ref.step({{ra.data(), ga.data()}, {rb.data() + ob, gb.data() + ob}}, {na, nb}, 1e-3, coef);
+      std::vector<FloatArray> ref = p0, x[3] = {p0, p0, p0};
+      PlainAdam plain{std::vector<float>(total, 0.0f), std::vector<float>(total, 0.0f)};
+      std::vector<std::pair<float*, const float*>> ref_blocks;
+      for (std::size_t k = 0; k < nb; ++k) ref_blocks.emplace_back(ref[k].data() + at(k), grads[k].data() + at(k));
+      std::vector<Adam<float>> opts;
       for (int t = 0; t < 3; ++t) {
-        opts[static_cast<std::size_t>(t)].step(pools[t]);
-        const auto where = ::testing::Message() << "clip " << clip << " step " << step << ", " << t + 1 << " threads";
-        ASSERT_EQ(std::memcmp(xa[t].data(), ra.data(), sizeof(float) * na), 0) << where;
-        ASSERT_EQ(std::memcmp(xb[t].data(), rb.data(), sizeof(float) * (nb + ob)), 0) << where;
-        ASSERT_EQ(std::memcmp(opts[static_cast<std::size_t>(t)].first_moment(), ref.m.data(), sizeof(float) * (na + nb)), 0) << where;
-        ASSERT_EQ(std::memcmp(opts[static_cast<std::size_t>(t)].second_moment(), ref.v.data(), sizeof(float) * (na + nb)), 0) << where;
+        std::vector<Adam<float>::Block> blocks;
+        for (std::size_t k = 0; k < nb; ++k) blocks.push_back({x[t][k].data() + at(k), grads[k].data() + at(k), sizes[k]});
+        opts.emplace_back(std::move(blocks), 1e-3, clip);
+      }
+      for (int step = 0; step < 3; ++step) {
+        for (auto& g : grads)
+          for (auto& v : g) v = static_cast<float>(rng.uniform(-1, 1));
+        float coef = 1.0f;
+        if (clip > 0) {
+          const double c = clip / (opts[0].grad_norm() + 1e-6);  // the norm is not split
+          ASSERT_LT(c, 1.0);  // clipping is on
+          coef = static_cast<float>(c);
+        }
+        plain.step(ref_blocks, sizes, 1e-3, coef);
+        for (int t = 0; t < 3; ++t) opts[static_cast<std::size_t>(t)].step(pools[t + 1]);
+        // without the plain references: against one thread
+        const std::vector<FloatArray>& want = kPlainRefs ? ref : x[0];
+        const float* want_m = kPlainRefs ? plain.m.data() : opts[0].first_moment();
+        const float* want_v = kPlainRefs ? plain.v.data() : opts[0].second_moment();
+        for (int t = 0; t < 3; ++t) {
+          const auto& opt = opts[static_cast<std::size_t>(t)];
+          const auto where = ::testing::Message() << "blocks " << nb << " total " << total << " clip " << clip
+                                                  << " step " << step << ", " << t + 1 << " threads";
+          for (std::size_t k = 0; k < nb; ++k)
+            ASSERT_EQ(std::memcmp(x[t][k].data(), want[k].data(), sizeof(float) * want[k].size()), 0) << where << " block " << k;
+          ASSERT_EQ(std::memcmp(opt.first_moment(), want_m, sizeof(float) * total), 0) << where;
+          ASSERT_EQ(std::memcmp(opt.second_moment(), want_v, sizeof(float) * total), 0) << where;
+        }
       }
     }
-  }
 }
 
-// A network's forward and backward as they were before the split: the bias and activation in
-// one Eigen pass per layer, ReLU's derivative in one pass, the bias gradient summed column by
-// column; the products through the same gemm on one thread.
+// A network's forward and backward without the library's element-wise code: the products
+// through the same gemm on one thread; forward, the bias and ReLU (or identity) in a plain loop
+// (tanh, which is not split, as Eigen's one pass); backward as the code before the rewrite:
+// ReLU's derivative in one Eigen pass, the bias gradient summed column by column.
 template <class Net>
 void reference_forward(const Net& net, Eigen::MatrixXf* h, int n, GemmScratch& s) {
   for (int l = 0; l < net.num_layers(); ++l) {
     const int in = net.layer_in(l), out = net.layer_out(l);
     gemm(Op::N, Op::N, out, n, in, net.params() + net.weight_offset(l), out, h[l].data(), in, h[l + 1].data(), out, false, s);
-    auto y = h[l + 1].leftCols(n);
-    const auto b = net.bias(l);
-    switch (net.activation(l)) {
-      case Activation::identity: y.colwise() += b; break;
-      case Activation::relu: y = (y.colwise() + b).cwiseMax(0.0f); break;
-      case Activation::tanh: y = (y.colwise() + b).array().tanh().matrix(); break;
+    const float* b = net.params() + net.bias_offset(l);
+    if (net.activation(l) == Activation::tanh) {
+      auto y = h[l + 1].leftCols(n);
+      y = (y.colwise() + net.bias(l)).array().tanh().matrix();
+      continue;
     }
+    const bool relu = net.activation(l) == Activation::relu;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < out; ++i) {
+        float& y = h[l + 1](i, j);
+        y += b[i];
+        if (relu && !(y > 0.0f)) y = 0.0f;
+      }
   }
 }
 
@@ -307,53 +393,59 @@ void reference_backward(const Net& net, Eigen::MatrixXf* h, Eigen::MatrixXf* g, 
   }
 }
 
-// Networks with 512-wide ReLU layers at batch 256 (each layer's forward split in 4 ranges of
-// columns on 2 and 3 threads), identity and tanh outputs: forward outputs, weight and bias
+// Networks 29 -> 512 -> 300 ReLU -> identity or tanh output, at batches 1 (acting) and 100
+// (one range: below the threshold), 257 and 385 (4 and 6 uneven column ranges of the 512-wide
+// layer on 3 threads, 2 of the 300-wide): every layer's forward output, the weight and bias
 // gradients (written, then accumulated) and the input gradient on 1, 2, 3 threads equal the
-// code before to the bit.
-TEST(ElementwiseThreads, LayersEqualTheOnePassCodeOnEveryThreadCount) {
-  const int n = 256;
-  ASSERT_GE(std::size_t(512) * n, 4 * kMinRangeElems);
-  for (Activation out_act : {Activation::identity, Activation::tanh}) {
-    Mlp<float> net({29, 512, 512, out_act == Activation::tanh ? 3 : 1}, Activation::relu, out_act);
-    Rng rng(13);
-    net.init(rng);
-    const int L = net.num_layers();
-    const Eigen::MatrixXf x = random_matrix(rng, 29, n), gout = random_matrix(rng, net.out_dim(), n);
-    // reference
-    GemmScratch s1;
-    std::vector<Eigen::MatrixXf> h, g;
-    for (int l = 0; l <= L; ++l) {
-      const int rows = l == 0 ? 29 : net.layer_out(l - 1);
-      h.emplace_back(Eigen::MatrixXf::Zero(rows, n));
-      g.emplace_back(Eigen::MatrixXf::Zero(rows, n));
-    }
-    h[0] = x;
-    std::vector<float> want(net.num_params(), 0.0f);
-    reference_forward(net, h.data(), n, s1);
-    const Eigen::MatrixXf want_out = h[L];
-    for (int pass = 0; pass < 2; ++pass) {
-      g[L] = gout;
-      reference_backward(net, h.data(), g.data(), want, n, pass == 1, 26, 29, s1);
-    }
-    for (int t = 1; t <= 3; ++t) {
-      GemmScratch s;
-      s.set_threads(t);
-      MlpWorkspace<float> ws(net, n, &s);
-      Mlp<float> got = net;
-      got.zero_grads();
-      ws.input(n) = x;
-      got.forward(ws, n);
-      const auto where = ::testing::Message() << "output " << net.out_dim() << ", " << t << " threads";
-      ASSERT_EQ(Eigen::MatrixXf(ws.output(n)), want_out) << where;
-      for (int pass = 0; pass < 2; ++pass) {
-        ws.grad_output(n) = gout;
-        got.backward(ws, n, /*param_grads=*/true, /*accumulate=*/pass == 1, 26, 29);
+// reference's to the bit.
+TEST(ElementwiseThreads, LayersEqualThePlainCodeOnEveryThreadCount) {
+  auto split = [](int width, int n, int t) {
+    ThreadPool pool(t);
+    return ranges_of(&pool, std::size_t(n), (kMinRangeElems + width - 1) / width, 1, 0).size();
+  };
+  ASSERT_EQ(split(512, 100, 3), 1u);
+  ASSERT_EQ(split(512, 257, 3), 4u);
+  ASSERT_EQ(split(512, 385, 3), 6u);
+  ASSERT_EQ(split(300, 257, 3), 2u);
+  for (Activation out_act : {Activation::identity, Activation::tanh})
+    for (int n : {1, 100, 257, 385}) {
+      Mlp<float> net({29, 512, 300, out_act == Activation::tanh ? 3 : 1}, Activation::relu, out_act);
+      Rng rng(13);
+      net.init(rng);
+      const int L = net.num_layers();
+      const Eigen::MatrixXf x = random_matrix(rng, 29, n), gout = random_matrix(rng, net.out_dim(), n);
+      GemmScratch s1;
+      std::vector<Eigen::MatrixXf> h, g;
+      for (int l = 0; l <= L; ++l) {
+        const int rows = l == 0 ? 29 : net.layer_out(l - 1);
+        h.emplace_back(Eigen::MatrixXf::Zero(rows, n));
+        g.emplace_back(Eigen::MatrixXf::Zero(rows, n));
       }
-      ASSERT_EQ(std::memcmp(got.grads(), want.data(), sizeof(float) * want.size()), 0) << where;
-      ASSERT_EQ(Eigen::MatrixXf(ws.grad_input(n).bottomRows(3)), g[0].bottomRows(3)) << where;
+      h[0] = x;
+      std::vector<float> want(net.num_params(), 0.0f);
+      reference_forward(net, h.data(), n, s1);
+      for (int pass = 0; pass < 2; ++pass) {
+        g[L] = gout;
+        reference_backward(net, h.data(), g.data(), want, n, pass == 1, 26, 29, s1);
+      }
+      for (int t = 1; t <= 3; ++t) {
+        GemmScratch s;
+        s.set_threads(t);
+        MlpWorkspace<float> ws(net, n, &s);
+        Mlp<float> got = net;
+        got.zero_grads();
+        ws.input(n) = x;
+        got.forward(ws, n);
+        const auto where = ::testing::Message() << "output " << net.out_dim() << " batch " << n << ", " << t << " threads";
+        for (int l = 1; l <= L; ++l) ASSERT_EQ(Eigen::MatrixXf(ws.h(l, n)), h[l]) << where << " layer " << l;
+        for (int pass = 0; pass < 2; ++pass) {
+          ws.grad_output(n) = gout;
+          got.backward(ws, n, /*param_grads=*/true, /*accumulate=*/pass == 1, 26, 29);
+        }
+        ASSERT_EQ(std::memcmp(got.grads(), want.data(), sizeof(float) * want.size()), 0) << where;
+        ASSERT_EQ(Eigen::MatrixXf(ws.grad_input(n).bottomRows(3)), g[0].bottomRows(3)) << where;
+      }
     }
-  }
 }
 
 // Whole updates, in fp32 and (where the CPU has AVX512_BF16) bf16: the same agent (seed,
