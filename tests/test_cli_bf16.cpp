@@ -1,4 +1,4 @@
-// agent.precision from the command line (docs/findings.md, "BF16 updates"): dumped with the
+// agent.precision from the command line (docs/speed.md, "BF16 updates"): dumped with the
 // config, a bad value or the compute.precision spelling refused with exit 2 and the key named,
 // and bf16 refused before anything is written where the CPU lacks AVX512_BF16 (simulated with
 // HUAUV_GEMM_NO_BF16=1, so the refusal is tested on every machine).

@@ -274,7 +274,7 @@ struct AgentParams {
   // inputs, rounded to nearest even, with fp32 accumulation (AVX512_BF16; refused where the CPU
   // lacks it). Weights, Adam, targets, losses, the buffer and acting stay fp32. It changes the
   // results, so it is an agent key, dumped and part of the identity, not a compute one
-  // (docs/findings.md, "BF16 updates").
+  // (docs/speed.md, "BF16 updates").
   Precision precision = Precision::fp32;
 };
 

@@ -23,7 +23,7 @@ class Adam {
   };
 
   static constexpr std::size_t kChunk = 1024;  // a piece: keeps its three passes in L1
-  static constexpr std::size_t kMinPieces = 16;  // per range of a thread (docs/findings.md, Threads)
+  static constexpr std::size_t kMinPieces = 16;  // per range of a thread (docs/speed.md, Threads)
 
   Adam() = default;
   // clip > 0: rescale the gradients so their global L2 norm (over all blocks) is at most clip,
@@ -135,7 +135,7 @@ class Adam {
   double lr_ = 1e-3, clip_ = 0.0, beta1_ = 0.9, beta2_ = 0.999, eps_ = 1e-8;
 };
 
-// Polyak averaging's shortest range of a thread (docs/findings.md, Threads).
+// Polyak averaging's shortest range of a thread (docs/speed.md, Threads).
 constexpr std::size_t kPolyakMinLen = 32768;
 
 // Polyak averaging (Lillicrap 2015, Alg. 1): theta' <- tau theta + (1 - tau) theta'.

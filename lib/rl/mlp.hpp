@@ -29,7 +29,7 @@ enum class Activation { identity, relu, tanh };
 
 // Forward passes share a layer's bias and activation over the workspace's threads in column
 // ranges of at least this many elements (smaller layers, e.g. the output layers and batch-1
-// acting, stay on one thread; docs/findings.md, Threads).
+// acting, stay on one thread; docs/speed.md, Threads).
 constexpr std::size_t kMinRangeElems = 32768;
 
 template <class T>
@@ -229,7 +229,7 @@ void Mlp<T>::backward(MlpWorkspace<T>& ws, int n, bool param_grads, bool accumul
     const auto y = ws.h(l + 1, n);
     if (activation(l) == Activation::tanh) dz.array() *= (T(1) - y.array().square());  // one pass, as before
     // ReLU's derivative and dL/db = sum over the batch of dz (in column order), in one pass on
-    // this thread: split by rows it ran slower than one pass (docs/findings.md, Threads). Plain
+    // this thread: split by rows it ran slower than one pass (docs/speed.md, Threads). Plain
     // loops: the same operations as Eigen's `db += dz.col(j)` per column, at less cost.
     const bool relu = activation(l) == Activation::relu;
     if (param_grads && !accumulate) bias_grad(l).setZero();
