@@ -2,7 +2,7 @@
 // every part once, each on its own thread, and products, the element-wise passes (Adam, Polyak,
 // a layer's bias and activation) and whole updates are bit-identical for 1, 2 and 3 threads (C
 // is split into whole rows or columns, never over k, rl/gemm.hpp; element-wise work into fixed
-// ranges, rl::parallel_ranges) and equal to the one-pass code they replace.
+// ranges, rl::parallel_ranges); the element-wise passes also equal plain serial loops.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen AVX-512
 
 #include <gtest/gtest.h>
