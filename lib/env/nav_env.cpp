@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/rng_streams.hpp"
 #include "config/config.hpp"
 #include "config/geometry.hpp"
 
@@ -27,8 +28,6 @@ double wrap_pi(double a) {
   return a - M_PI;
 }
 Vector3 to_vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
-constexpr std::uint64_t kGoalStream = 101;  // fixed starts (shares its id with the wind: kept for bit-identity)
-constexpr std::uint64_t kTankStream = 104;  // start_sampling: tank, starts and targets (its own stream)
 }  // namespace
 
 void target_features(const Vector3& position, double yaw, const Vector3& target, float* out3) {
@@ -87,12 +86,12 @@ void NavEnv::reset_training(std::uint64_t seed, std::uint64_t episode_index) {
   ep_.episode_index = episode_index;
   if (cfg_.task.start_sampling == StartSampling::tank) {
     // The first leg crosses the surface: the start is in the medium the first target is not.
-    goal_rng_.reseed(Rng::derive(seed, kTankStream));
+    goal_rng_.reseed(Rng::derive(seed, rng_stream::kTank));
     const bool first_water = (episode_index % 2) == 0;
     ep_.start = sample_tank_point(!first_water, {}, 0.0, goal_rng_);
     ep_.start_yaw = goal_rng_.uniform(-M_PI, M_PI);
   } else {
-    goal_rng_.reseed(Rng::derive(seed, kGoalStream));
+    goal_rng_.reseed(Rng::derive(seed, rng_stream::kGoals));
     ep_.start = to_vec(s.start);
     ep_.start_yaw = s.start_yaw;
   }

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "common/rng_streams.hpp"
+
 namespace huauv::rl {
 
 namespace {
@@ -120,12 +122,12 @@ Ddpg::Ddpg(const AgentParams& p, int obs_dim, int act_dim, std::uint64_t seed)
       buffer_(p.buffer_size, obs_dim, act_dim),
       noise_(p.noise == AgentNoise::gaussian ? NoiseKind::gaussian : NoiseKind::ou, act_dim, p.noise_theta,
              p.noise_sigma, p.noise_sigma_min, p.noise_decay),
-      sample_rng_(Rng::derive(seed, 1)),
-      noise_rng_(Rng::derive(seed, 2)),
+      sample_rng_(Rng::derive(seed, rng_stream::kAgentReplay)),
+      noise_rng_(Rng::derive(seed, rng_stream::kAgentNoise)),
       y_(static_cast<std::size_t>(p.batch_size)),
       eps_(static_cast<std::size_t>(act_dim)) {
   validate_params(p, obs_dim, act_dim);
-  Rng init_rng(Rng::derive(seed, 0));
+  Rng init_rng(Rng::derive(seed, rng_stream::kAgentInit));
   nets_ = std::make_unique<DdpgLearner<float>>(p, obs_dim, act_dim, p.batch_size, init_rng);
   actor_opt_ = Adam<float>({{nets_->actor.params(), nets_->actor.grads(), nets_->actor.num_params()}},
                            p.actor_lr, p.grad_clip);

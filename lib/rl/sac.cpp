@@ -15,6 +15,8 @@
 #include <cstring>
 #include <numbers>
 
+#include "common/rng_streams.hpp"
+
 namespace huauv::rl {
 
 namespace {
@@ -214,15 +216,15 @@ Sac::Sac(const AgentParams& p, int obs_dim, int act_dim, std::uint64_t seed)
       log_alpha_{static_cast<float>(std::log(p.init_alpha))},
       log_alpha_grad_{0.0f},
       buffer_(p.buffer_size, obs_dim, act_dim),
-      sample_rng_(Rng::derive(seed, 1)),
-      noise_rng_(Rng::derive(seed, 2)),
-      update_rng_(Rng::derive(seed, 3)),
+      sample_rng_(Rng::derive(seed, rng_stream::kAgentReplay)),
+      noise_rng_(Rng::derive(seed, rng_stream::kAgentNoise)),
+      update_rng_(Rng::derive(seed, rng_stream::kAgentUpdate)),
       y_(static_cast<std::size_t>(p.batch_size)),
       eps_(static_cast<std::size_t>(p.batch_size) * act_dim),
       eps2_(static_cast<std::size_t>(p.batch_size) * act_dim),
       act_eps_(static_cast<std::size_t>(act_dim)) {
   validate_params(p, obs_dim, act_dim);
-  Rng init_rng(Rng::derive(seed, 0));
+  Rng init_rng(Rng::derive(seed, rng_stream::kAgentInit));
   nets_ = std::make_unique<SacLearner<float>>(p, obs_dim, act_dim, p.batch_size, init_rng);
   auto& n = *nets_;
   actor_opt_ = Adam<float>({{n.actor.params(), n.actor.grads(), n.actor.num_params()}}, p.actor_lr, p.grad_clip);

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "common/rng_streams.hpp"
+
 namespace huauv::rl {
 
 namespace {
@@ -120,14 +122,14 @@ Td3::Td3(const AgentParams& p, int obs_dim, int act_dim, std::uint64_t seed)
       buffer_(p.buffer_size, obs_dim, act_dim),
       // Fujimoto 2018: Gaussian exploration noise (the `noise` field selects DDPG's only).
       noise_(NoiseKind::gaussian, act_dim, p.noise_theta, p.noise_sigma, p.noise_sigma_min, p.noise_decay),
-      sample_rng_(Rng::derive(seed, 1)),
-      noise_rng_(Rng::derive(seed, 2)),
-      update_rng_(Rng::derive(seed, 3)),
+      sample_rng_(Rng::derive(seed, rng_stream::kAgentReplay)),
+      noise_rng_(Rng::derive(seed, rng_stream::kAgentNoise)),
+      update_rng_(Rng::derive(seed, rng_stream::kAgentUpdate)),
       y_(static_cast<std::size_t>(p.batch_size)),
       target_noise_(static_cast<std::size_t>(p.batch_size) * act_dim),
       eps_(static_cast<std::size_t>(act_dim)) {
   validate_params(p, obs_dim, act_dim);
-  Rng init_rng(Rng::derive(seed, 0));
+  Rng init_rng(Rng::derive(seed, rng_stream::kAgentInit));
   nets_ = std::make_unique<Td3Learner<float>>(p, obs_dim, act_dim, p.batch_size, init_rng);
   auto& n = *nets_;
   actor_opt_ = Adam<float>({{n.actor.params(), n.actor.grads(), n.actor.num_params()}}, p.actor_lr, p.grad_clip);

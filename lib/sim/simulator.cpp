@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "common/rng.hpp"
+#include "common/rng_streams.hpp"
 #include "sim/simulator_impl.hpp"
 
 namespace huauv {
@@ -35,11 +36,6 @@ namespace huauv {
 using sim_detail::ensure_ode_thread;
 
 namespace {
-
-// RNG stream ids for Rng::derive(seed, stream).
-constexpr std::uint64_t kStreamWind = 101;
-constexpr std::uint64_t kStreamCurrent = 102;
-constexpr std::uint64_t kStreamSensor = 103;
 
 // Divergence guards (see the constructor); no valid episode comes near them.
 constexpr double kMaxAngularSpeed = 1000.0;  // rad/s
@@ -216,9 +212,9 @@ void Simulator::reset(const Vector3& position, double yaw, std::uint64_t seed) {
   I.omega.setConstant(hover_rotor_speed());
   I.step_count = 0;
 
-  I.wind_rng.reseed(Rng::derive(seed, kStreamWind));
-  I.current_rng.reseed(Rng::derive(seed, kStreamCurrent));
-  I.sensor_rng.reseed(Rng::derive(seed, kStreamSensor));
+  I.wind_rng.reseed(Rng::derive(seed, rng_stream::kWind));
+  I.current_rng.reseed(Rng::derive(seed, rng_stream::kCurrent));
+  I.sensor_rng.reseed(Rng::derive(seed, rng_stream::kSensor));
 
   // Wind starts from a draw of its stationary distribution, so the process is stationary from
   // t = 0 (no zero-wind transient at the start of each episode).

@@ -37,12 +37,10 @@ PyConfig load_experiment(const py::object& config, const std::vector<ConfigOverr
 enum class Protocol { train, test };
 Protocol parse_protocol(const std::string& mode);
 
-// `huauv train`'s episode seed stream (lib/experiment/train/train.cpp, kEpisodeSeedStream).
-constexpr std::uint64_t kTrainEpisodeSeedStream = 7;
-
 // One NavEnv with the Gymnasium episode bookkeeping. Episode k after seeding with S uses
-// reset_training(derive(S, 7 + 16 k), k) (= episode k of `huauv train --seed S`) in the train
-// protocol, and reset(start, target, S + k) (= trial k of `huauv eval --seed S`) in the test one.
+// reset_training(derive(S, rng_stream::episode(k)), k) (= episode k of `huauv train --seed S`)
+// in the train protocol, and reset(start, target, S + k) (= trial k of `huauv eval --seed S`) in
+// the test one.
 class EnvSlot {
  public:
   EnvSlot(const ExperimentConfig& cfg, Protocol protocol, std::uint64_t seed);

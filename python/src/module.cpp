@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "binding.hpp"
+#include "common/rng_streams.hpp"
 #include "config/config.hpp"
 #include "experiment/eval/eval.hpp"
 #include "experiment/version.hpp"
@@ -69,7 +70,7 @@ void EnvSlot::reset(std::optional<std::uint64_t> new_seed) {
   const std::uint64_t k = next_episode++;
   const ExperimentConfig& cfg = env.config();
   if (protocol == Protocol::train)
-    env.reset_training(Rng::derive(seed, kTrainEpisodeSeedStream + k * 16), k);
+    env.reset_training(Rng::derive(seed, rng_stream::episode(k)), k);
   else
     env.reset(to_vec(cfg.scenario.start), cfg.scenario.start_yaw, to_vec(cfg.scenario.target), seed + k);
   started = true;

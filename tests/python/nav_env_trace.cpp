@@ -4,7 +4,7 @@
 //   nav_env_trace CONFIG MODE(train|test) SEED ACTIONS.f64 OUT.bin
 // ACTIONS.f64: K x 3 little-endian doubles. OUT.bin: one record per reset and per step:
 // float32 obs[26], float64 reward, int8 terminated, int8 truncated, int8 is_reset (packed).
-// Episode k after seed S: reset_training(derive(S, 7 + 16 k), k) as `huauv train`, or trial k
+// Episode k after seed S: reset_training(derive(S, rng_stream::episode(k)), k) as `huauv train`, or trial k
 // of `huauv eval` (seed S + k); a finished episode is followed by the next one's reset.
 #include <cstdio>
 #include <cstring>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/rng_streams.hpp"
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
   const auto reset = [&] {
     const Vector3 start(cfg.scenario.start[0], cfg.scenario.start[1], cfg.scenario.start[2]);
     const Vector3 target(cfg.scenario.target[0], cfg.scenario.target[1], cfg.scenario.target[2]);
-    if (train) env.reset_training(Rng::derive(seed, 7 + 16 * k), k);
+    if (train) env.reset_training(Rng::derive(seed, rng_stream::episode(k)), k);
     else env.reset(start, cfg.scenario.start_yaw, target, seed + k);
     ++k;
     put(out, env.observation(), 0.0, false, false, true);

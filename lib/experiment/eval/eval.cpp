@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/rng_streams.hpp"
 #include "common/stats.hpp"
 #include "config/config.hpp"
 #include "experiment/log_tables.hpp"
@@ -15,9 +16,6 @@
 namespace huauv {
 
 namespace {
-
-// Rng::derive stream of the policy noise of an evaluation trial (the simulator uses 101-103).
-constexpr std::uint64_t kPolicyNoiseStream = 201;
 
 template <int N>
 std::array<double, N> arr(const Eigen::Matrix<double, N, 1>& v) {
@@ -185,7 +183,7 @@ EvalSummary run_eval(const ExperimentConfig& cfg, const std::string& config_yaml
       break;
     }
     const std::uint64_t seed = opt.seed + static_cast<std::uint64_t>(i);
-    if (opt.begin_trial) opt.begin_trial(Rng::derive(seed, kPolicyNoiseStream));
+    if (opt.begin_trial) opt.begin_trial(Rng::derive(seed, rng_stream::kPolicyNoise));
     StepObserver obs;
     if (traj_t || opt.on_step)
       obs = [&](const NavEnv& e, int step, const Eigen::Vector3d& a, double rew) {

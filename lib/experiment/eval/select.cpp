@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/rng_streams.hpp"
 #include "config/config.hpp"
 #include "experiment/commands.hpp"
 #include "experiment/eval/eval.hpp"
@@ -18,15 +19,11 @@ namespace huauv {
 
 namespace fs = std::filesystem;
 
-namespace {
-constexpr std::uint64_t kValidationStream = 106;  // the validation pairs' draws
-}  // namespace
-
 std::vector<ValidationPair> validation_pairs(const ExperimentConfig& cfg_in, const ValidationSpec& spec) {
   ExperimentConfig cfg = cfg_in;
   cfg.task.start_sampling = StartSampling::tank;  // the sampler's geometry, whatever the run trained on
   const NavEnv env(cfg);
-  Rng rng(Rng::derive(spec.seed, kValidationStream));
+  Rng rng(Rng::derive(spec.seed, rng_stream::kValidation));
   std::vector<Vector3> named;
   for (const ScenarioTest& t : cfg.scenario.tests)
     for (const Vec3d& p : {t.start, t.target}) named.emplace_back(p[0], p[1], p[2]);

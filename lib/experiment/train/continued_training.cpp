@@ -2,12 +2,11 @@
 
 #include <stdexcept>
 
+#include "common/rng_streams.hpp"
+
 namespace huauv {
 
 namespace {
-// Rng::derive stream of the restarted agent (initial weights, then replay sampling).
-constexpr std::uint64_t kRestartStream = 301;
-
 AgentParams restart_params(const ExperimentConfig& cfg, const rl::Agent& trained) {
   AgentParams p = cfg.agent;
   if (cfg.method == Method::sac) p.init_alpha = cfg.eval.restart_alpha > 0 ? cfg.eval.restart_alpha : trained.alpha();
@@ -19,7 +18,8 @@ ContinuedTrainingTest::ContinuedTrainingTest(const ExperimentConfig& cfg, const 
     : warmup_(cfg.agent.warmup),
       arrival_repeats_(cfg.agent.arrival_repeats),
       noise_sigma_(cfg.eval.noise_sigma),
-      agent_(rl::make_agent(cfg.method, restart_params(cfg, trained), kObsDim, kActDim, Rng::derive(seed, kRestartStream))) {
+      agent_(rl::make_agent(cfg.method, restart_params(cfg, trained), kObsDim, kActDim,
+                            Rng::derive(seed, rng_stream::kRestart))) {
   agent_->load_networks_from(trained);
   agent_->set_threads(cfg.compute.threads);
   if (cfg.agent.mirror_augmentation) mirror_.emplace(cfg);

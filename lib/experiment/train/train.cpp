@@ -6,6 +6,7 @@
 #include <deque>
 #include <filesystem>
 
+#include "common/rng_streams.hpp"
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/train/checkpoint.hpp"
@@ -21,9 +22,6 @@ namespace huauv {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr std::uint64_t kEpisodeSeedStream = 7;
-constexpr std::uint64_t kHerStream = 105;  // agent.her's goal draws, from the episode seed
 
 // Keys a training does not depend on, so a resume may change them (or an older binary wrote them
 // otherwise): its length and kept copies, the names of the test poses (start and target stay
@@ -128,7 +126,7 @@ EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEn
                           TrainLog& log) {
   const int e = loop.episode;
   const bool is_eval = cfg.train.eval_every > 0 && (e + 1) % cfg.train.eval_every == 0;
-  const std::uint64_t episode_seed = Rng::derive(seed, kEpisodeSeedStream + static_cast<std::uint64_t>(e) * 16);
+  const std::uint64_t episode_seed = Rng::derive(seed, rng_stream::episode(static_cast<std::uint64_t>(e)));
   env.reset_training(episode_seed, static_cast<std::uint64_t>(e));
   if (her) her->begin_episode();
   EpisodeRecord rec;
@@ -186,7 +184,7 @@ EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEn
     }
   }
   if (her && !is_eval) {  // goal relabelling at episode end (experiment/train/her.hpp)
-    Rng her_rng(Rng::derive(episode_seed, kHerStream));
+    Rng her_rng(Rng::derive(episode_seed, rng_stream::kHer));
     for (const HerTransition& t : her->relabel(her_rng)) store_relabelled(agent, cfg.agent.arrival_repeats, mirror, t);
   }
   if (!is_eval) agent.end_episode();
@@ -212,7 +210,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   const RunPaths paths(opt.out_dir);
   const CheckpointCadence cadence(paths, cfg.train, config_identity(cfg));
 
-  auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, 1));
+  auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, rng_stream::kAgent));
   agent->set_threads(cfg.compute.threads);  // not in config_identity: results are the same
   const std::optional<YMirror> mirror = cfg.agent.mirror_augmentation ? std::optional<YMirror>(cfg) : std::nullopt;
   std::optional<HindsightRelabeller> her;
