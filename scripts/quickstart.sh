@@ -3,10 +3,10 @@
 #   1. the Lee baseline (embedded `default`: env 1, air -> water, 0.25 m/s trajectory), 100 Table II trials;
 #   2. a short DDPG training with the `results` preset (configs/experiments/table2/ddpg_env1.yaml,
 #      100 episodes, seed 0, about 3 minutes on 2 cores) and its evaluation on both env-1 Table II
-#      tests, 20 trials each. Measured on the development machine: air -> water 20/20 and
-#      water -> air 0/20 for seed 0 (seed 1: 0/20 and 10/20; seed 2: 0/20 and 20/20 at episode
-#      100): after 100 episodes an agent has learned one of the two routes, which one depends on
-#      the seed; the full 1000-episode training learns both (docs/findings.md);
+#      tests, 20 trials each. Measured on the development machine (task.rng_streams 2): air ->
+#      water 20/20 and water -> air 20/20 for seed 0 (seed 1: 20/20 and 0/20; seed 2: 0/20 and
+#      20/20 at episode 100): after 100 episodes an agent has learned one route or both, which
+#      depends on the seed; the full 1000-episode training learns both (docs/findings.md);
 #   3. the shipped env-1 DDPG navigator (models/navigator/) on both tests, 20 trials each: 20/20 and
 #      20/20 (its manifest's 100 trials: 100 % and 100 %).
 # Outputs go to out/quickstart/; out/quickstart/replay.html replays the Lee and DDPG flights in a

@@ -9,7 +9,9 @@ the old resolved config, up to what the reorganisation meant to change:
   - lee.reference_speed changed its default from 0 to 0.25; only Lee runs read it, so it is
     compared for method lee only;
   - keys added later (medium.waves, agent.mirror_augmentation) are dropped when they hold the
-    value that reproduces the old behaviour (amplitude 0, false), and fail the check otherwise.
+    value that reproduces the old behaviour (amplitude 0, false), and fail the check otherwise;
+  - task.rng_streams, added later, is dropped at 2: the new default, a change of the trainings'
+    goal stream made on purpose (the old layout's configs ran with 1).
 
 tests/config_layout.json holds, per old file, its replacement and a SHA-256 of the old resolved
 config so normalised (recorded with the binary of the commit before the reorganisation).
@@ -47,6 +49,10 @@ def normal(text):
     if d["task"].get("start_sampling") == "fixed" and d["task"].get("tank_clearance") == 0.85:
         d["task"].pop("start_sampling")
         d["task"].pop("tank_clearance")
+    # task.rng_streams 2, the new default, changes the fixed-start trainings' goal stream on
+    # purpose (issue 31, section 4); the old layout's configs ran with 1.
+    if d["task"].get("rng_streams") == 2:
+        d["task"].pop("rng_streams")
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 

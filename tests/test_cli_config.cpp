@@ -15,6 +15,7 @@
 #include "experiment/train/train.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
+#include "rl/serialize.hpp"
 
 namespace fs = std::filesystem;
 using namespace huauv;
@@ -204,4 +205,64 @@ TEST(CliLegacyCheckpoint, OldConfigIdentityResumesAndEvaluates) {
   r = run("train " + cfg.string() + " --out " + run_dir.string() + " --seed 4 --episodes 4 --resume --set agent.tau=0.02");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find("different config"), std::string::npos) << r.out;
+}
+
+// A run made before task.rng_streams keeps its streams (issue 31, section 4): its checkpoint's
+// identity has no such key and reads as 1, a resume of it under a config that leaves the key
+// out goes on with them, bit for bit, and `eval --checkpoint` names them. A config that sets
+// the key itself is refused, as any other change.
+TEST(CliLegacyCheckpoint, RunBeforeRngStreamsResumesWithItsStreams) {
+  const fs::path straight = tmp("streams_straight"), split = tmp("streams_split"), fresh = tmp("streams_new"),
+                 cfg = tmp("streams.yaml");
+  for (const fs::path& d : {straight, split, fresh}) fs::remove_all(d);
+  std::ofstream(cfg) << kTinySac;
+  const std::string train = "train " + cfg.string() + " --seed 4 --episodes ";
+  ASSERT_EQ(run(train + "4 --set task.rng_streams=1 --out " + straight.string()).rc, 0);
+  ASSERT_EQ(run(train + "2 --set task.rng_streams=1 --out " + split.string()).rc, 0);
+  ASSERT_EQ(run(train + "4 --out " + fresh.string()).rc, 0);
+  // The checkpoint as the binary before the key wrote it: the same identity without its line.
+  const ExperimentConfig c = parse_config(kTinySac, "t.yaml");
+  auto agent = rl::make_agent(c.method, c.agent, kObsDim, kActDim, 0);
+  TrainLoopState loop;
+  const std::string ckpt = checkpoint_path(split.string());
+  std::string old = load_checkpoint(ckpt, *agent, loop).config_identity;
+  const std::string line = "  rng_streams: 1\n";
+  ASSERT_NE(old.find(line), std::string::npos) << old;
+  old.erase(old.find(line), line.size());
+  save_checkpoint(ckpt, old, *agent, loop);
+
+  CmdResult r = run(train + "4 --resume --set task.rng_streams=2 --out " + split.string());
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_NE(r.out.find("task.rng_streams: 1 in the checkpoint, 2 in this run"), std::string::npos) << r.out;
+  r = run(train + "4 --resume --out " + split.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto agent_bytes = [&](const fs::path& d) {
+    auto a = rl::make_agent(c.method, c.agent, kObsDim, kActDim, 0);
+    load_agent_from_checkpoint(checkpoint_path(d.string()), *a);
+    ByteWriter w;
+    a->save(w);
+    return w.take();
+  };
+  EXPECT_EQ(agent_bytes(split), agent_bytes(straight));
+  EXPECT_NE(agent_bytes(fresh), agent_bytes(straight));  // the new streams are other numbers
+  {
+    const io::H5Reader a((straight / "train.h5").string()), b((split / "train.h5").string());
+    for (const auto& name : a.datasets("/episodes")) {
+      if (name == "wall_time") continue;
+      EXPECT_EQ(a.read_f64("/episodes/" + name), b.read_f64("/episodes/" + name)) << name;
+    }
+  }
+  EXPECT_EQ(trained_rng_streams(load_agent_from_checkpoint(ckpt, *agent).config_identity), 1);
+
+  // The eval file of a checkpoint names the streams that trained it, unless the config sets them.
+  const auto eval_streams = [&](const fs::path& run_dir, const std::string& extra) {
+    const fs::path out = tmp("streams_eval.h5");
+    const CmdResult e = run("eval " + cfg.string() + " --checkpoint " + checkpoint_path(run_dir.string()) +
+                            " --trials 1 --no-trajectories --out " + out.string() + extra);
+    EXPECT_EQ(e.rc, 0) << e.out;
+    return parse_stored_config(io::H5Reader(out.string()).get_attr_string("/", "config"), "attr").task.rng_streams;
+  };
+  EXPECT_EQ(eval_streams(split, ""), 1);
+  EXPECT_EQ(eval_streams(fresh, ""), 2);
+  EXPECT_EQ(eval_streams(split, " --set task.rng_streams=2"), 2);
 }

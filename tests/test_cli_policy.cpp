@@ -347,3 +347,22 @@ TEST(ShippedModels, ReproduceTheirManifestRows) {
   EXPECT_EQ(checked, 2);  // air_water and water_air
   EXPECT_GE(rows, 4);
 }
+
+// Every shipped policy was trained before task.rng_streams: its embedded config lacks the key
+// and reads as 1, the streams it was trained with, and `eval --policy` writes 1 in its eval file.
+TEST(ShippedModels, ReadAsTrainedWithTheOldStreams) {
+  int policies = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kSrc + "/models")) {
+    if (e.path().extension() != ".policy") continue;
+    ++policies;
+    const PolicyFile pf = load_policy_file(e.path().string());
+    EXPECT_EQ(pf.config_yaml.find("rng_streams"), std::string::npos) << e.path();
+    EXPECT_EQ(parse_stored_config(pf.config_yaml, e.path().string()).task.rng_streams, 1) << e.path();
+  }
+  EXPECT_GE(policies, 32);
+  const fs::path out = tmp("shipped_streams.h5");
+  const CmdResult r = run("eval --policy " + kSrc + "/models/ddpg_env1_s2.policy --trials 1 --no-trajectories --out " +
+                          out.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_EQ(parse_stored_config(io::H5Reader(out.string()).get_attr_string("/", "config"), "attr").task.rng_streams, 1);
+}

@@ -1,6 +1,6 @@
 // The stream ids of common/rng_streams.hpp, grouped by the seed they are derived from: within a
-// group no two purposes may share an id, or they draw the same numbers. One pair does (issue 31,
-// section 4): the fixed-start goal sampler and the wind, both 101 from the episode seed.
+// group no two purposes may share an id, or they draw the same numbers (issue 31, section 4: the
+// fixed-start goal sampler and the wind, both 101 from the episode seed, before task.rng_streams 2).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -27,9 +27,8 @@ Group run_seed(int episodes) {
 }
 const Group kAgentSeed{{"init", rs::kAgentInit}, {"replay", rs::kAgentReplay}, {"noise", rs::kAgentNoise},
                        {"update", rs::kAgentUpdate}};
-// Without the goal sampler, which shares the wind's stream (below).
-const Group kEpisodeSeed{{"wind", rs::kWind}, {"current", rs::kCurrent}, {"sensor", rs::kSensor},
-                         {"tank", rs::kTank}, {"her", rs::kHer}};
+const Group kEpisodeSeed{{"wind", rs::kWind},   {"current", rs::kCurrent}, {"sensor", rs::kSensor},
+                         {"goals", rs::kGoals}, {"tank", rs::kTank},       {"her", rs::kHer}};
 const Group kEvalSeed{{"wind", rs::kWind},           {"current", rs::kCurrent},          {"sensor", rs::kSensor},
                       {"validation", rs::kValidation}, {"policy noise", rs::kPolicyNoise}, {"restart", rs::kRestart}};
 
@@ -64,12 +63,14 @@ TEST(RngStreams, NoEpisodeOfARunTakesTheAgentsStream) {
   EXPECT_EQ(rs::episode(6), 103u);  // the values huauv train has always used
 }
 
-// The one collision, kept for bit-identity until it is fixed on purpose: the fixed-start goal
-// sampler draws the wind's numbers, and no other stream of the episode seed does.
-TEST(RngStreams, GoalStreamIsTheWindsAndNoOtherStreamsIs) {
-  EXPECT_EQ(rs::kGoals, rs::kWind);
-  for (const auto& [name, id] : kEpisodeSeed) {
-    if (name == "wind") continue;
-    EXPECT_NE(rs::kGoals, id) << name;
-  }
+// task.rng_streams 1 keeps the old goal stream, which is the wind's: the one collision, kept on
+// purpose for runs made before 2, and absent from 2's set above.
+TEST(RngStreams, VersionOneGoalStreamIsTheWinds) {
+  EXPECT_EQ(rs::kGoalsV1, rs::kWind);
+  Group v1 = kEpisodeSeed;
+  for (auto& [name, id] : v1)
+    if (name == "goals") id = rs::kGoalsV1;
+  std::set<std::uint64_t> ids;
+  for (const auto& [name, id] : v1) ids.insert(id);
+  EXPECT_EQ(ids.size(), v1.size() - 1);
 }

@@ -199,7 +199,11 @@ TEST(Compose, MethodDefaultsAreResolvedAndSentinelsOnlyReadFromStoredConfigs) {
   const ExperimentConfig old = parse_stored_config("method: sac\nagent: {tau: -1.0, critic_loss: auto}\n", "attr");
   EXPECT_DOUBLE_EQ(*old.agent.tau, 0.01);
   EXPECT_EQ(*old.agent.critic_loss, CriticLoss::mse);
-  EXPECT_EQ(dump_config(old), dumped);
+  // Written before task.rng_streams too: the old streams (test_config_schema.cpp, StoredConfig).
+  EXPECT_EQ(old.task.rng_streams, 1);
+  ExperimentConfig same_streams = old;
+  same_streams.task.rng_streams = 2;
+  EXPECT_EQ(dump_config(same_streams), dumped);
 }
 
 // Table II (docs/model.md §5): env 1 flies between (0, 0, 2.5) in air and (2, 3, -1) under water, env 2

@@ -36,7 +36,8 @@ bool old_per_replicate_key(const std::string& k) {
 }
 bool old_unused_by_method(const std::string& k, const std::string& method) {
   const auto in = [&](const std::string& s) { return k == s || k.rfind(s + ".", 0) == 0; };
-  if (method == "lee") return in("agent") || in("train");
+  // task.rng_streams came after the tags: the training's goal streams, which no evaluation reads.
+  if (method == "lee") return in("agent") || in("train") || k == "task.rng_streams";
   return k == "lee.reference_speed";
 }
 
@@ -133,6 +134,48 @@ TEST(StoredConfig, DroppedKeysReadAsAbsent) {
   const ExperimentConfig back = parse_stored_config(identity, "checkpoint config", kTagResumable);
   EXPECT_EQ(back.train.episodes, TrainParams{}.episodes);
   EXPECT_TRUE(config_differences(back, c, kTagResumable).empty());
+}
+
+// task.rng_streams came after every run in models/ and results/: a stored config without it (any
+// file an older binary wrote) reads as 1, the streams those runs drew; a new config is 2.
+TEST(StoredConfig, WithoutRngStreamsReadsAsTheOldStreams) {
+  const ExperimentConfig c = parse_config("scenario: env1\nmethod: ddpg\n", "t.yaml");
+  EXPECT_EQ(c.task.rng_streams, 2);
+  const std::string now = dump_config(c), line = "  rng_streams: 2\n";
+  ASSERT_NE(now.find(line), std::string::npos) << now;
+  std::string before = now;
+  before.erase(before.find(line), line.size());
+  EXPECT_EQ(parse_stored_config(now, "new").task.rng_streams, 2);
+  const ExperimentConfig old = parse_stored_config(before, "old");
+  const std::vector<KeyDifference> d = config_differences(old, c, 0);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].key, "task.rng_streams");
+  EXPECT_EQ(d[0].a, "1");
+  EXPECT_EQ(parse_stored_config("scenario: env1\nmethod: ddpg\n", "old").task.rng_streams, 1);  // no task section
+  // A config file (not a stored one) without the key is a new experiment.
+  EXPECT_EQ(parse_config(before, "cfg").task.rng_streams, 2);
+  // Overrides come after the stored default; key_given tells a set key from the default.
+  const ConfigOverride two{"--set task.rng_streams=2", "task.rng_streams", "2"};
+  const ResolvedConfig o = resolve_stored_config(before, "old", {two});
+  EXPECT_EQ(o.cfg.task.rng_streams, 2);
+  EXPECT_TRUE(key_given(o, "task.rng_streams"));
+  EXPECT_TRUE(key_given(resolve_stored_config(before, "old", {}), "task.rng_streams"));
+  EXPECT_FALSE(key_given(resolve_config("quick"), "task.rng_streams"));
+  EXPECT_TRUE(key_given(resolve_config("quick", {two}), "task.rng_streams"));
+  // Only 1 and 2, in a config or a stored one.
+  for (const std::string v : {"0", "3", "1.5", "two", "[2]"}) {
+    for (const bool stored : {false, true}) {
+      const std::string text = "scenario: env1\nmethod: ddpg\ntask: {rng_streams: " + v + "}\n";
+      try {
+        stored ? parse_stored_config(text, "t.yaml") : parse_config(text, "t.yaml");
+        FAIL() << v;
+      } catch (const ConfigError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("t.yaml:3:", 0), 0u) << what;
+        EXPECT_NE(what.find(": task.rng_streams: "), std::string::npos) << what;
+      }
+    }
+  }
 }
 
 TEST(MethodNames, OneTableBothWays) {

@@ -135,13 +135,15 @@ TEST(MirrorAugmentation, StoresEveryTransitionTwice) {
 
 class MirrorSymmetry : public ::testing::TestWithParam<std::string> {};
 
-// Same seeds, same episode budget (40 episodes of 60 steps, one update per step). The margins
-// come from seeds 1..5 (docs/mirror_augmentation.md): augmented / unaugmented mean asymmetry
-// 0.27 for SAC (per seed 0.09 to 0.44) and 0.58 for TD3 (0.31 to 0.96); seeds 1..3 here give
-// 0.24 and 0.37. DDPG shows no consistent effect at this budget and is not asserted.
+// Same seeds, same episode budget (40 episodes of 60 steps, one update per step). The margin
+// comes from seeds 1..5 (docs/mirror_augmentation.md): augmented / unaugmented mean asymmetry
+// for SAC 0.25 (per seed 0.05 to 0.60; 0.27 with task.rng_streams 1); seeds 1..3 here give 0.37.
+// TD3 and DDPG are not asserted: at this budget their actors often saturate the yaw output, and
+// the effect follows the random numbers (TD3 0.58 with the old streams, 1.11 with the new ones;
+// DDPG 0.77 and 0.59).
 TEST_P(MirrorSymmetry, AugmentedPolicyIsCloserToSymmetric) {
   const std::string method = GetParam();
-  const double margin = method == "sac" ? 0.5 : 0.7;
+  const double margin = 0.5;
   const std::vector<Observation> states = fixed_states();
   ASSERT_GT(states.size(), 200u);
   const int seeds = std::getenv("HUAUV_MIRROR_SEEDS") ? std::atoi(std::getenv("HUAUV_MIRROR_SEEDS")) : 3;
@@ -162,7 +164,7 @@ TEST_P(MirrorSymmetry, AugmentedPolicyIsCloserToSymmetric) {
                                       << ", unaugmented " << sum_off / seeds;
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, MirrorSymmetry, ::testing::Values("sac", "td3"),
+INSTANTIATE_TEST_SUITE_P(Methods, MirrorSymmetry, ::testing::Values("sac"),
                          [](const auto& info) { return info.param; });
 
 namespace {

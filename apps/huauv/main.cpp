@@ -54,7 +54,8 @@ struct Overrides {
 // DDPG) are embedded.
 huauv::LoadedConfig load(const std::string& path, const std::vector<huauv::ConfigOverride>& ov) {
   auto r = huauv::resolve_config(path, ov);
-  return {std::move(r.cfg), r.source};
+  const bool streams = huauv::key_given(r, "task.rng_streams");
+  return {std::move(r.cfg), r.source, streams};
 }
 
 // HUAUV_DOCS_EPISODES=N (the docs test, tests/docs/run_docs.py; docs/usage.md): train at most N
@@ -261,7 +262,7 @@ int main(int argc, char** argv) {
         throw huauv::UsageError("eval: CONFIG is required (or --policy FILE, which embeds its config)");
       const auto c = eval_config.empty() ? [&] {
         auto r = huauv::resolve_policy_config(eval_policy, ov.list);
-        return huauv::LoadedConfig{std::move(r.cfg), r.source};
+        return huauv::LoadedConfig{std::move(r.cfg), r.source, true};
       }() : load(eval_config, ov.list);
       huauv::EvalCommand cmd;
       cmd.trials = c.cfg.eval.trials;

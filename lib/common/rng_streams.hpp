@@ -1,8 +1,8 @@
 // Every stream id of Rng::derive(seed, id), grouped by the seed it is derived from. Streams of
 // one seed need distinct ids, or two purposes draw the same numbers; derive is a bijection of
 // the id for a fixed seed, so distinct ids are distinct streams. Checked per group by
-// tests/test_common_rng_streams.cpp, but for the one collision it records: the fixed-start goal
-// sampler shares the wind's id (issue 31, section 4).
+// tests/test_common_rng_streams.cpp. Before task.rng_streams 2 the fixed-start goal sampler
+// shared the wind's id 101 (issue 31, section 4); kGoalsV1 keeps it for the runs made then.
 #pragma once
 #include <cstdint>
 
@@ -29,9 +29,10 @@ constexpr std::uint64_t kSensor = 103;
 
 // --- From a training episode's seed (NavEnv::reset_training, the HER relabeller), beside the
 // simulator's three ---
-constexpr std::uint64_t kGoals = 101;  // the fixed-start goal sampler: = kWind, kept for bit-identity
-constexpr std::uint64_t kTank = 104;   // task.start_sampling tank: start, then targets
-constexpr std::uint64_t kHer = 105;    // agent.her's relabelled goals
+constexpr std::uint64_t kGoalsV1 = 101;  // task.rng_streams 1: the fixed-start goal sampler, = kWind
+constexpr std::uint64_t kTank = 104;     // task.start_sampling tank: start, then targets
+constexpr std::uint64_t kHer = 105;      // agent.her's relabelled goals
+constexpr std::uint64_t kGoals = 107;    // task.rng_streams 2: the fixed-start goal sampler
 
 // --- From an evaluation seed: trial i of `eval --seed T` resets the simulator with T + i, so T is
 // also trial 0's seed, and `select`'s validation seed is the seed of its first trial ---

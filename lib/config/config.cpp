@@ -95,6 +95,31 @@ void restore_stored_tests(Tree& t, const std::string& text, const std::string& s
       Origin{source + ", named tests of the built-in " + n, source, YAML::Mark::null_mark(), 0, false};
 }
 
+// The keys of kStoredDefaults that the stored config lacks, set to the value the binaries before
+// the key ran with (a missing section is created).
+void restore_stored_defaults(Tree& t, const std::string& source) {
+  for (const StoredDefault& d : kStoredDefaults) {
+    const std::string path = d.path;
+    YAML::Node n = t.root;
+    bool map = true;
+    std::string::size_type from = 0, dot;
+    while (map && (dot = path.find('.', from)) != std::string::npos) {
+      const std::string k = path.substr(from, dot - from);
+      const YAML::Node& parent = n;  // a const lookup adds no key
+      if (!parent[k]) n[k] = YAML::Node(YAML::NodeType::Map);
+      const YAML::Node child = parent[k];
+      map = child.IsMap();  // else the parser names the bad section
+      if (map) n.reset(child);  // reset, not =: assignment would write into the tree
+      from = dot + 1;
+    }
+    const YAML::Node& parent = n;
+    if (!map || parent[path.substr(from)]) continue;
+    n[path.substr(from)] = YAML::Load(d.value);
+    const std::string who = source + " (" + d.why + ")";
+    t.origins[path] = Origin{who, who, YAML::Mark::null_mark(), 0, false};
+  }
+}
+
 // Removes the keys tagged any of `tags` from the tree, so that they read as absent.
 void drop_tagged(Tree& t, unsigned tags) {
   if (!tags) return;
@@ -120,6 +145,7 @@ Tree stored_tree(const std::string& text, const std::string& source) {
   std::vector<std::filesystem::path> stack;
   compose_text(t, text, Where{source, source, ".", true}, stack);
   restore_stored_tests(t, text, source);
+  restore_stored_defaults(t, source);
   return t;
 }
 

@@ -66,6 +66,9 @@ ResolvedConfig resolve_stored_file(const std::string& path, const std::vector<Co
 std::string dump_config(const ExperimentConfig& cfg);
 // `config show --sources`: one line per key, "key: value  # who set it".
 std::string dump_sources(const ResolvedConfig& r);
+// True when a file, an option or the stored config set `key` (a leaf: "task.rng_streams"), false
+// for this binary's default.
+bool key_given(const ResolvedConfig& r, const std::string& key);
 // "scenario env1 has air_water, water_air", for messages about named tests.
 std::string test_names(const Scenario& s);
 
@@ -94,7 +97,8 @@ enum KeyTag : unsigned {
   kTagReplicate = 1u << 4,
   // Read by the Lee baseline only: lee.reference_speed (the agents' commands use the gains).
   kTagLeeOnly = 1u << 5,
-  // Read by the learning agents only: agent.*, train.*.
+  // Read by the learning agents only: agent.*, train.*, and task.rng_streams (the training's
+  // goal sampler; evaluations fly fixed targets).
   kTagLearnerOnly = 1u << 6,
   // A policy's inputs and outputs (method, layer sizes, sensor fan, action scaling): a policy
   // file runs only where they are the ones it was trained with (docs/policy_format.md).

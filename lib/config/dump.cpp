@@ -140,6 +140,12 @@ std::string dump_config(const ExperimentConfig& cfg_in) {
   return std::string(e.c_str()) + "\n";
 }
 
+bool key_given(const ResolvedConfig& r, const std::string& key) {
+  for (const auto& [kv, who] : r.sources)
+    if (kv.rfind(key + ": ", 0) == 0) return who != "default";  // collect()'s word for a plain default
+  return false;
+}
+
 std::string dump_sources(const ResolvedConfig& r) {
   std::size_t w = 0;
   for (const auto& [kv, who] : r.sources) w = std::max(w, kv.size());

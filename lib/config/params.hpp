@@ -219,6 +219,10 @@ struct TaskParams {
   // are not used.
   StartSampling start_sampling = StartSampling::fixed;
   double tank_clearance = 0.85;
+  // Which random streams a training draws from (common/rng_streams.hpp): 2, or 1 for a run made
+  // before 2 existed, whose fixed-start goal sampler drew the wind's numbers. A stored config
+  // without the key reads as 1 (schema.hpp, kStoredDefaults), so old runs keep their streams.
+  int rng_streams = 2;
 };
 
 enum class Method { lee, ddpg, sac, td3 };

@@ -57,6 +57,17 @@ inline const EnumNames<HerStrategy> kHerStrategies{{{"none", HerStrategy::none},
 inline const EnumNames<Method> kMethods{
     {{"lee", Method::lee}, {"ddpg", Method::ddpg}, {"sac", Method::sac}, {"td3", Method::td3}}};
 
+// Keys added after the fact whose absence from a stored config (one written before the key
+// existed) means another value than this binary's default: what the older binaries did.
+struct StoredDefault {
+  const char* path;
+  const char* value;  // YAML text
+  const char* why;
+};
+inline const std::vector<StoredDefault> kStoredDefaults{
+    {"task.rng_streams", "1", "written before task.rng_streams: its run drew the old streams"},
+};
+
 // ---------------------------------------------------------------------------------------------
 // Field lists. A visitor V has operator()(Key, field[, Range or EnumNames]), section(Key, struct),
 // list(Key, vector of structs) and refuse(name, why) for a name that is no key.
@@ -197,6 +208,7 @@ void fields(V& v, TaskParams& p) {
   v("goal_clear_riser", p.goal_clear_riser, nonneg);
   v("start_sampling", p.start_sampling, kStartSamplings);
   v("tank_clearance", p.tank_clearance, nonneg);
+  v({"rng_streams", kTagLearnerOnly}, p.rng_streams, Range{1, 2});
 }
 template <class V>
 void fields(V& v, HerParams& p) {

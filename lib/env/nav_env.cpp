@@ -67,6 +67,8 @@ NavEnv::NavEnv(const ExperimentConfig& cfg)
   latency_control_steps_ = static_cast<int>(std::lround(cfg.task.action_latency / cfg.sim.control_dt));
   if (latency_control_steps_ < 0 || latency_control_steps_ >= control_steps_per_env_step_)
     throw std::invalid_argument("NavEnv: 0 <= action_latency < step_duration required");
+  if (cfg.task.rng_streams != 1 && cfg.task.rng_streams != 2)
+    throw std::invalid_argument("NavEnv: task.rng_streams must be 1 or 2");
 }
 
 void NavEnv::reset(const Vector3& start, double start_yaw, const Vector3& target, std::uint64_t seed) {
@@ -91,7 +93,9 @@ void NavEnv::reset_training(std::uint64_t seed, std::uint64_t episode_index) {
     ep_.start = sample_tank_point(!first_water, {}, 0.0, goal_rng_);
     ep_.start_yaw = goal_rng_.uniform(-M_PI, M_PI);
   } else {
-    goal_rng_.reseed(Rng::derive(seed, rng_stream::kGoals));
+    // task.rng_streams 1 (runs made before 2): the wind's stream, so the first target was made of
+    // the initial wind's numbers.
+    goal_rng_.reseed(Rng::derive(seed, cfg_.task.rng_streams == 1 ? rng_stream::kGoalsV1 : rng_stream::kGoals));
     ep_.start = to_vec(s.start);
     ep_.start_yaw = s.start_yaw;
   }

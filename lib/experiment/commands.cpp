@@ -74,7 +74,7 @@ std::unique_ptr<EvalPolicy> make_eval_policy(const ExperimentConfig& cfg, const 
       throw UsageError(std::string("method ") + method_name(cfg.method) +
                        " needs --checkpoint PATH (a checkpoint.bin written by `huauv train`)");
     p->agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
-    load_agent_from_checkpoint(checkpoint, *p->agent);
+    p->trained_rng_streams = trained_rng_streams(load_agent_from_checkpoint(checkpoint, *p->agent).config_identity);
     p->agent->set_threads(cfg.compute.threads);
     p->policy = [a = p->agent.get(), explore = cfg.eval.explore](const Observation& o) {
       float act[kActDim];
@@ -107,6 +107,8 @@ int run_eval_command(const LoadedConfig& c, const EvalCommand& cmd, const std::a
   cfg.seed = cmd.seed;
 
   const std::unique_ptr<EvalPolicy> ep = make_eval_policy(cfg, c.source, cmd.checkpoint, cmd.policy, cmd.seed);
+  // The eval file names the streams that trained the policy, not the default's (no eval reads them).
+  if (!c.rng_streams_given && ep->trained_rng_streams) cfg.task.rng_streams = ep->trained_rng_streams;
   const Policy& policy = ep->policy;
   EvalOptions opt = ep->opt;
   const auto& continued = ep->continued;
@@ -144,6 +146,7 @@ int run_train_command(const LoadedConfig& c, const TrainCommand& cmd, const std:
   opt.seed = cmd.seed;
   opt.out_dir = cmd.out;
   opt.resume = cmd.resume;
+  opt.rng_streams_given = c.rng_streams_given;
   ExperimentConfig resolved = c.cfg;
   resolved.train.episodes = cmd.episodes;
   resolved.seed = cmd.seed;

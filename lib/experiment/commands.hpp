@@ -28,6 +28,9 @@ struct UsageError : std::runtime_error {
 struct LoadedConfig {
   ExperimentConfig cfg;
   std::string source;  // file path or "<default>"
+  // task.rng_streams set by the config or an option (key_given): a resume, or an eval of a
+  // checkpoint, then keeps it; otherwise they take the checkpoint's (run_training).
+  bool rng_streams_given = false;
 };
 
 // The start and target are the config's (scenario.start, scenario.target): the command line
@@ -71,6 +74,7 @@ struct EvalPolicy {
   std::unique_ptr<rl::Agent> agent;
   std::shared_ptr<PolicyFile> shipped;
   std::unique_ptr<ContinuedTrainingTest> continued;  // eval.continue_training
+  int trained_rng_streams = 0;  // the checkpoint's task.rng_streams (0: no checkpoint, or unread)
   EvalPolicy();
   ~EvalPolicy();
 };

@@ -8,7 +8,12 @@ HDF5 dataset they write (wall-clock columns excluded) with tests/golden/hashes.j
 
 The jobs: the --quick Table II pipeline (four tiny trainings, 12 evaluations, the full LEE
 configs), a Lee eval, and short DDPG and SAC trainings at the `results` preset sizes with an
-eval of each checkpoint."""
+eval of each checkpoint.
+
+Deliberate updates of hashes.json (say why here and in the commit):
+  - task.rng_streams 2 (issue 31, section 4): the fixed-start goal sampler got a stream of its
+    own instead of the wind's, so every training and the eval of its checkpoint changed (the six
+    trainings, their ten evals); the Lee evals (lee.h5, quick/eval/*_lee.h5) did not."""
 import hashlib, json, os, shutil, subprocess, sys
 import h5py, numpy as np
 

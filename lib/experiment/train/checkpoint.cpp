@@ -92,9 +92,9 @@ CheckpointHeader load_checkpoint(const std::string& path, rl::Agent& agent, Trai
   return h;
 }
 
-void load_agent_from_checkpoint(const std::string& path, rl::Agent& agent) {
+CheckpointHeader load_agent_from_checkpoint(const std::string& path, rl::Agent& agent) {
   TrainLoopState loop;
-  load_checkpoint(path, agent, loop);
+  return load_checkpoint(path, agent, loop);
 }
 
 }  // namespace huauv

@@ -30,7 +30,7 @@ void save_checkpoint(const std::string& path, const std::string& config_identity
                      const TrainLoopState& loop);
 // Throws FormatError (corrupt, truncated, wrong shape) or std::runtime_error (missing file).
 CheckpointHeader load_checkpoint(const std::string& path, rl::Agent& agent, TrainLoopState& loop);
-// For `huauv eval --checkpoint`: the agent part only.
-void load_agent_from_checkpoint(const std::string& path, rl::Agent& agent);
+// For `huauv eval --checkpoint`: the agent part (and the header).
+CheckpointHeader load_agent_from_checkpoint(const std::string& path, rl::Agent& agent);
 
 }  // namespace huauv

@@ -60,6 +60,14 @@ std::string resume_config_difference(const std::string& stored, const Experiment
   return d.empty() ? "the stored config does not read back here" : d;
 }
 
+int trained_rng_streams(const std::string& stored) {
+  try {
+    return read_identity(stored).task.rng_streams;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 namespace {
 
 // True when DIR/train.h5 opens and is marked complete with exactly `episodes` rows.
@@ -208,7 +216,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   cfg.train.episodes = opt.episodes;
   cfg.seed = opt.seed;
   const RunPaths paths(opt.out_dir);
-  const CheckpointCadence cadence(paths, cfg.train, config_identity(cfg));
+  TrainOptions run_opt = opt;  // its config_yaml follows the checkpoint's streams on a resume
 
   auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, rng_stream::kAgent));
   agent->set_threads(cfg.compute.threads);  // not in config_identity: results are the same
@@ -225,6 +233,11 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     if (!fs::exists(paths.checkpoint))
       throw std::runtime_error("--resume: no checkpoint at " + paths.checkpoint + " (start without --resume)");
     const CheckpointHeader h = load_checkpoint(paths.checkpoint, *agent, loop);
+    if (const int streams = trained_rng_streams(h.config_identity);
+        !opt.rng_streams_given && streams && streams != cfg.task.rng_streams) {
+      cfg.task.rng_streams = streams;
+      run_opt.config_yaml = dump_config(cfg);
+    }
     if (const std::string d = resume_config_difference(h.config_identity, cfg); !d.empty())
       throw std::runtime_error("--resume: " + paths.checkpoint + " was written with a different config or seed (" + d +
                                "); refusing to mix runs (only train.episodes, train.keep_checkpoints_every and "
@@ -244,7 +257,8 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
                                "); pass --resume to continue it or choose another --out");
     log.emplace(TrainLog::create(paths, cfg, opt));
   }
-  write_config_copy(paths, opt, loop.episode);
+  const CheckpointCadence cadence(paths, cfg.train, config_identity(cfg));
+  write_config_copy(paths, run_opt, loop.episode);
   log->file().set_attr("/", "episodes_requested", opt.episodes);
   // The kernel of the updates' products (agent.precision is in the config attribute).
   log->file().set_attr("/", "gemm_kernel", std::string(rl::gemm_kernel_name(

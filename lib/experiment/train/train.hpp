@@ -24,6 +24,10 @@ struct TrainOptions {
   std::string out_dir = "run";
   bool resume = false;
   std::string config_yaml;   // resolved config text, stored in outputs
+  // task.rng_streams was set by the config or an option. If not, a resume takes the checkpoint's
+  // (1 for one made before the key), so an old run goes on with its streams; if so, a resume of
+  // another value is refused as any other config change.
+  bool rng_streams_given = false;
   // Polled before each episode: a count >= 1 sets the update threads from then on (results are
   // the same for every count). Empty: compute.threads for the whole run.
   std::function<int()> threads_now;
@@ -48,6 +52,9 @@ struct TrainResult {
 bool resume_config_matches(const std::string& stored, const ExperimentConfig& cfg);
 // "" when they match, else the differing keys with both values (experiment/train/config_diff.hpp).
 std::string resume_config_difference(const std::string& stored, const ExperimentConfig& cfg);
+// The task.rng_streams a checkpoint's identity was trained with (1 for an identity written before
+// the key), or 0 where this binary cannot read the identity.
+int trained_rng_streams(const std::string& stored);
 
 TrainResult run_training(const ExperimentConfig& cfg, const TrainOptions& opt, const std::atomic<bool>& stop,
                          const std::function<void(const TrainProgress&)>& progress = {});
