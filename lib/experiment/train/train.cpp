@@ -6,6 +6,7 @@
 #include <deque>
 #include <filesystem>
 
+#include "common/rng_streams.hpp"
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/train/checkpoint.hpp"
@@ -21,9 +22,6 @@ namespace huauv {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr std::uint64_t kEpisodeSeedStream = 7;
-constexpr std::uint64_t kHerStream = 105;  // agent.her's goal draws, from the episode seed
 
 // Keys a training does not depend on, so a resume may change them (or an older binary wrote them
 // otherwise): its length and kept copies, the names of the test poses (start and target stay
@@ -60,6 +58,14 @@ std::string resume_config_difference(const std::string& stored, const Experiment
   }
   const std::string d = config_difference(theirs, config_identity(cfg), "the checkpoint", "this run");
   return d.empty() ? "the stored config does not read back here" : d;
+}
+
+int trained_rng_streams(const std::string& stored) {
+  try {
+    return read_identity(stored).task.rng_streams;
+  } catch (const std::exception&) {
+    return 0;
+  }
 }
 
 namespace {
@@ -128,7 +134,7 @@ EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEn
                           TrainLog& log) {
   const int e = loop.episode;
   const bool is_eval = cfg.train.eval_every > 0 && (e + 1) % cfg.train.eval_every == 0;
-  const std::uint64_t episode_seed = Rng::derive(seed, kEpisodeSeedStream + static_cast<std::uint64_t>(e) * 16);
+  const std::uint64_t episode_seed = Rng::derive(seed, rng_stream::episode(static_cast<std::uint64_t>(e)));
   env.reset_training(episode_seed, static_cast<std::uint64_t>(e));
   if (her) her->begin_episode();
   EpisodeRecord rec;
@@ -186,7 +192,7 @@ EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEn
     }
   }
   if (her && !is_eval) {  // goal relabelling at episode end (experiment/train/her.hpp)
-    Rng her_rng(Rng::derive(episode_seed, kHerStream));
+    Rng her_rng(Rng::derive(episode_seed, rng_stream::kHer));
     for (const HerTransition& t : her->relabel(her_rng)) store_relabelled(agent, cfg.agent.arrival_repeats, mirror, t);
   }
   if (!is_eval) agent.end_episode();
@@ -210,9 +216,9 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   cfg.train.episodes = opt.episodes;
   cfg.seed = opt.seed;
   const RunPaths paths(opt.out_dir);
-  const CheckpointCadence cadence(paths, cfg.train, config_identity(cfg));
+  TrainOptions run_opt = opt;  // its config_yaml follows the checkpoint's streams on a resume
 
-  auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, 1));
+  auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, rng_stream::kAgent));
   agent->set_threads(cfg.compute.threads);  // not in config_identity: results are the same
   const std::optional<YMirror> mirror = cfg.agent.mirror_augmentation ? std::optional<YMirror>(cfg) : std::nullopt;
   std::optional<HindsightRelabeller> her;
@@ -227,6 +233,11 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
     if (!fs::exists(paths.checkpoint))
       throw std::runtime_error("--resume: no checkpoint at " + paths.checkpoint + " (start without --resume)");
     const CheckpointHeader h = load_checkpoint(paths.checkpoint, *agent, loop);
+    if (const int streams = trained_rng_streams(h.config_identity);
+        !opt.rng_streams_given && streams && streams != cfg.task.rng_streams) {
+      cfg.task.rng_streams = streams;
+      run_opt.config_yaml = dump_config(cfg);
+    }
     if (const std::string d = resume_config_difference(h.config_identity, cfg); !d.empty())
       throw std::runtime_error("--resume: " + paths.checkpoint + " was written with a different config or seed (" + d +
                                "); refusing to mix runs (only train.episodes, train.keep_checkpoints_every and "
@@ -246,7 +257,8 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
                                "); pass --resume to continue it or choose another --out");
     log.emplace(TrainLog::create(paths, cfg, opt));
   }
-  write_config_copy(paths, opt, loop.episode);
+  const CheckpointCadence cadence(paths, cfg.train, config_identity(cfg));
+  write_config_copy(paths, run_opt, loop.episode);
   log->file().set_attr("/", "episodes_requested", opt.episodes);
   // The kernel of the updates' products (agent.precision is in the config attribute).
   log->file().set_attr("/", "gemm_kernel", std::string(rl::gemm_kernel_name(
