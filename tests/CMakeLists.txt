@@ -135,6 +135,12 @@ add_test(NAME ship_models_unfinished
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ship_models_check.py ${CMAKE_BINARY_DIR}/ship_models_check $<TARGET_FILE:huauv>)
 set_tests_properties(ship_models_unfinished PROPERTIES TIMEOUT 120)
 
+# scripts/analysis/selection_oracle.py: the picked checkpoint's map against an independent grid
+# evaluation of selected.bin, the best-on-map column, resuming, a run without selection. About 30 s.
+add_test(NAME selection_oracle
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/selection_oracle_check.py ${CMAKE_BINARY_DIR}/selection_oracle_check $<TARGET_FILE:huauv>)
+set_tests_properties(selection_oracle PROPERTIES TIMEOUT 180)
+
 # The docs test (tests/docs/run_docs.py; docs/usage.md, "The docs test"): every fenced sh, bash and
 # python block of README.md, docs/*.md, models/README.md and results/**/README.md runs as written
 # in a clean copy, with this build installed on the PATH and HUAUV_DOCS_EPISODES=3, unless marked
