@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -22,6 +23,7 @@
 #include "config/config.hpp"
 #include "config/geometry.hpp"
 #include "env/nav_env.hpp"
+#include "experiment/eval/select.hpp"
 #include "experiment/train/her.hpp"
 #include "experiment/train/train.hpp"
 #include "train_test_util.hpp"
@@ -344,6 +346,55 @@ TEST(TankStarts, KeepTheirClearanceInBothMedia) {
   EXPECT_GT(negative_x, 150);  // the whole tank, not x >= 0
   EXPECT_GT(yaw_pos, 150);
   EXPECT_GT(yaw_neg, 150);
+}
+
+// task.tank_edge_fraction: that fraction of the points is drawn in the band along the walls'
+// clearance limit, the rest uniformly, so the share of points in the band is
+// f + (1 - f) (1 - ((h - b) / h)^2) in a tank without risers (h: half width less the clearance).
+TEST(TankStarts, EdgeFractionDrawsTheBandAtItsRate) {
+  const ExperimentConfig cfg =
+      parse_config("scenario: env1\nmethod: ddpg\ntask: {start_sampling: tank, tank_edge_fraction: 0.5}\n", "t.yaml");
+  ASSERT_TRUE(cfg.scenario.risers.empty());
+  const NavEnv env(cfg);
+  const double h = cfg.scenario.tank_half_width - cfg.task.tank_clearance, b = cfg.task.tank_edge_band;
+  const double expected = 0.5 + 0.5 * (1.0 - std::pow((h - b) / h, 2));
+  Rng rng(5);
+  const int n = 20000;
+  int in_band = 0, walls[4] = {0, 0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    const Vector3 q = env.sample_tank_point(i % 2 == 0, {}, 0.0, rng);
+    ASSERT_LE(std::max(std::fabs(q.x()), std::fabs(q.y())), h);
+    in_band += std::max(std::fabs(q.x()), std::fabs(q.y())) >= h - b;
+    walls[(std::fabs(q.x()) > std::fabs(q.y()) ? 0 : 2) + (std::fabs(q.x()) > std::fabs(q.y()) ? q.x() < 0 : q.y() < 0)]++;
+  }
+  const double sd = std::sqrt(expected * (1 - expected) / n);
+  EXPECT_NEAR(static_cast<double>(in_band) / n, expected, 5 * sd);
+  for (const int w : walls) EXPECT_NEAR(w, n / 4.0, 5 * std::sqrt(n * 0.25 * 0.75)) << "each wall a quarter";
+}
+
+// Edge draws keep the risers' clearance; the validation pairs of huauv select follow the select
+// spec's edge fraction (default 0: uniform), whatever the run trained with.
+TEST(TankStarts, EdgeDrawsKeepRiserClearanceAndLeaveValidationAlone) {
+  const ExperimentConfig plain = parse_config("scenario: env2\nmethod: ddpg\ntask: {start_sampling: tank}\n", "t.yaml");
+  const ExperimentConfig edge = parse_config(
+      "scenario: env2\nmethod: ddpg\ntask: {start_sampling: tank, tank_edge_fraction: 1, tank_edge_band: 2.5}\n", "t.yaml");
+  const NavEnv env(edge);
+  const double clear = edge.task.tank_clearance;
+  Rng rng(6);
+  for (int i = 0; i < 4000; ++i) {
+    const Vector3 q = env.sample_tank_point(i % 2 == 0, {}, 0.0, rng);
+    EXPECT_FALSE(check_pose(edge.scenario, {q.x(), q.y(), q.z()}, clear)) << q.transpose();
+  }
+  const ValidationSpec spec;
+  const auto a = validation_pairs(plain, spec), b = validation_pairs(edge, spec);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].start == b[i].start && a[i].target == b[i].target) << i;
+  // select --edge-fraction 1: every end of every pair in the 1 m band, whatever the run's band.
+  ValidationSpec along_walls;
+  along_walls.edge_fraction = 1.0;
+  const double h = edge.scenario.tank_half_width - clear;
+  for (const ValidationPair& p : validation_pairs(edge, along_walls))
+    for (const Vector3& q : {p.start, p.target}) EXPECT_GE(std::max(std::fabs(q.x()), std::fabs(q.y())), h - 1.0);
 }
 
 TEST(HerConfig, BadValuesNameTheKey) {

@@ -175,6 +175,11 @@ int main(int argc, char** argv) {
   select->add_option("--pairs", select_spec.pairs_per_direction, "validation pairs per direction (default: 50)")
       ->check(CLI::Range(1, 100000));
   select->add_option("--seed", select_spec.seed, "draws the validation pairs, and trial i's seed is SEED + i (default: 777)");
+  select
+      ->add_option("--edge-fraction", select_spec.edge_fraction,
+                   "fraction of the pairs' ends drawn in the 1 m band along the walls (task.tank_edge_fraction's "
+                   "rule; default: 0, uniform)")
+      ->check(CLI::Range(0.0, 1.0));
 
   // --- config show
   auto* config = app.add_subcommand("config", "Config utilities");

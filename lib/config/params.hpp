@@ -219,6 +219,12 @@ struct TaskParams {
   // are not used.
   StartSampling start_sampling = StartSampling::fixed;
   double tank_clearance = 0.85;
+  // A fraction of the tank sampler's points drawn in the band of this width along the walls'
+  // clearance limit (a wall picked at random, the other coordinate over the whole range): the
+  // success maps' outer ring and corners, where the navigators fail, leave 0.05 m between the
+  // arrival radius and the collision range. 0: uniform only (as before the key).
+  double tank_edge_fraction = 0.0;
+  double tank_edge_band = 1.0;
   // Which random streams a training draws from (common/rng_streams.hpp): 2, or 1 for a run made
   // before 2 existed, whose fixed-start goal sampler drew the wind's numbers. A stored config
   // without the key reads as 1 (schema.hpp, kStoredDefaults), so old runs keep their streams.

@@ -208,6 +208,8 @@ void fields(V& v, TaskParams& p) {
   v("goal_clear_riser", p.goal_clear_riser, nonneg);
   v("start_sampling", p.start_sampling, kStartSamplings);
   v("tank_clearance", p.tank_clearance, nonneg);
+  v("tank_edge_fraction", p.tank_edge_fraction, unit);
+  v("tank_edge_band", p.tank_edge_band, positive);
   v({"rng_streams", kTagLearnerOnly}, p.rng_streams, Range{1, 2});
 }
 template <class V>

@@ -1,5 +1,6 @@
 #include "env/nav_env.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -133,9 +134,20 @@ Vector3 NavEnv::sample_tank_point(bool water, const std::vector<Vector3>& avoid,
   const auto& zr = water ? t.goal_z_water : t.goal_z_air;
   const double half = s.tank_half_width - t.tank_clearance;
   if (half <= 0.0) throw std::runtime_error("tank sampler: task.tank_clearance leaves no room inside the tank");
+  const double band_lo = std::max(-half, half - t.tank_edge_band);
   for (int attempt = 0; attempt < 100000; ++attempt) {
-    const double x = rng.uniform(-half, half);
-    const double y = rng.uniform(-half, half);
+    double x, y;
+    // Only a config with an edge fraction draws the extra numbers, so 0 keeps every earlier run.
+    if (t.tank_edge_fraction > 0.0 && rng.uniform(0.0, 1.0) < t.tank_edge_fraction) {
+      const double wall = rng.uniform(0.0, 4.0), along = rng.uniform(-half, half);
+      const double depth = rng.uniform(band_lo, half);  // from the centre towards the wall
+      const double side = wall < 2.0 ? 1.0 : -1.0;
+      x = std::fmod(wall, 2.0) < 1.0 ? side * depth : along;
+      y = std::fmod(wall, 2.0) < 1.0 ? along : side * depth;
+    } else {
+      x = rng.uniform(-half, half);
+      y = rng.uniform(-half, half);
+    }
     const double z = rng.uniform(zr[0], zr[1]);
     // The walls' clearance is the square drawn from (check_pose's near_wall rule).
     bool ok = true;

@@ -149,4 +149,10 @@ for v in -1 257 1.5 true '"all"'; do
 done
 bad "$E
 resources: {fill_cores: 300}" "experiments[0]: fill_cores must be an integer in [0, 256]"
+bad "$E
+select: {pairs: 5, nope: 1}" "select takes pairs (per direction), seed and edge_fraction"
+for v in -0.1 1.5 true '"half"'; do
+  bad "$E
+select: {pairs: 5, edge_fraction: $v}" "select: edge_fraction must be a number in [0, 1]"
+done
 echo "sweep_spec: PASS"

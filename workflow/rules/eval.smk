@@ -31,7 +31,9 @@ rule select:
     threads: 1
     resources: mem_mb=1000, runtime=60
     shell:
-        "{BIN:q} select train/{wildcards.run} --pairs {PLAN[select][pairs]} --seed {PLAN[select][seed]} > {log:q} 2>&1"
+        "{BIN:q} select train/{wildcards.run} --pairs {PLAN[select][pairs]} --seed {PLAN[select][seed]}"
+        + (f" --edge-fraction {PLAN['select']['edge_fraction']}" if PLAN["select"] and PLAN["select"]["edge_fraction"] else "")
+        + " > {log:q} 2>&1"
 
 
 rule eval:

@@ -116,17 +116,22 @@ def fmt(template, fields, where):
 
 
 def parse_select(sel, where):
-    """select: {pairs: N, seed: S} (docs/navigator.md): each run's checkpoint is chosen on N validation
-    pairs a direction with `huauv select`, and its tests fly train/<run>/selected.bin; left out, the
-    final checkpoint.bin."""
+    """select: {pairs: N, seed: S, edge_fraction: F} (docs/navigator.md): each run's checkpoint is chosen
+    on N validation pairs a direction with `huauv select` (F of their ends along the walls, default 0),
+    and its tests fly train/<run>/selected.bin; left out, the final checkpoint.bin."""
     if sel is None:
         return None
-    if not isinstance(sel, dict) or set(sel) - {"pairs", "seed"}:
-        raise SpecError(f"{where}: select takes pairs (per direction) and seed, e.g. select: {{pairs: 50, seed: 777}}")
+    if not isinstance(sel, dict) or set(sel) - {"pairs", "seed", "edge_fraction"}:
+        raise SpecError(f"{where}: select takes pairs (per direction), seed and edge_fraction, "
+                        f"e.g. select: {{pairs: 50, seed: 777}}")
     out = {"pairs": sel.get("pairs", 50), "seed": sel.get("seed", 777)}
     for k, v in out.items():
         if isinstance(v, bool) or not isinstance(v, int) or v < (1 if k == "pairs" else 0):
             raise SpecError(f"{where}: select: {k} must be a {'positive' if k == 'pairs' else 'non-negative'} integer, not {v!r}")
+    f = sel.get("edge_fraction", 0)
+    if isinstance(f, bool) or not isinstance(f, (int, float)) or not 0 <= f <= 1:
+        raise SpecError(f"{where}: select: edge_fraction must be a number in [0, 1], not {f!r}")
+    out["edge_fraction"] = f
     return out
 
 

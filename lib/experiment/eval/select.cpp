@@ -22,6 +22,8 @@ namespace fs = std::filesystem;
 std::vector<ValidationPair> validation_pairs(const ExperimentConfig& cfg_in, const ValidationSpec& spec) {
   ExperimentConfig cfg = cfg_in;
   cfg.task.start_sampling = StartSampling::tank;  // the sampler's geometry, whatever the run trained on
+  cfg.task.tank_edge_fraction = spec.edge_fraction;  // the spec's, whatever the run trained on
+  cfg.task.tank_edge_band = TaskParams{}.tank_edge_band;
   const NavEnv env(cfg);
   Rng rng(Rng::derive(spec.seed, rng_stream::kValidation));
   std::vector<Vector3> named;
@@ -130,6 +132,7 @@ SelectionResult run_selection(const std::string& run_dir, const ValidationSpec& 
     << "\nsolved_air_water: " << b.solved_air_water << "\nsolved_water_air: " << b.solved_water_air
     << "\npairs_per_direction: " << spec.pairs_per_direction << "\nvalidation_seed: " << spec.seed
     << "\nexclusion: " << spec.exclusion << "\ncheckpoints: " << result.rows.size() << "\n";
+  if (spec.edge_fraction > 0.0) y << "edge_fraction: " << spec.edge_fraction << "\n";
   io::write_file_atomic((dir / "selection.yaml").string(), y.str());
   out << "select: " << run_dir << ": picked " << b.checkpoint << " (episode " << b.episode << "), "
       << (b.solved_air_water + b.solved_water_air) << " of " << b.pairs << " validation pairs -> "

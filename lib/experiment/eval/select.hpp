@@ -25,6 +25,9 @@ struct ValidationSpec {
   int pairs_per_direction = 50;
   std::uint64_t seed = 777;  // draws the pairs (its own stream) and the trial seeds seed + i
   double exclusion = 0.5;    // m from every named test's start and target
+  // Of each pair's ends, this fraction drawn in the 1 m band along the walls' clearance limit
+  // (task.tank_edge_fraction's rule, its default band), where uniform pairs saturate.
+  double edge_fraction = 0.0;
 };
 
 // The validation pairs of a config (scenario, tank_clearance, goal heights), the same for every
