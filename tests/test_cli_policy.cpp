@@ -348,15 +348,17 @@ TEST(ShippedModels, ReproduceTheirManifestRows) {
   EXPECT_GE(rows, 4);
 }
 
-// Every shipped policy was trained before task.rng_streams: its embedded config lacks the key
-// and reads as 1, the streams it was trained with, and `eval --policy` writes 1 in its eval file.
+// Every shipped policy was trained before task.rng_streams 2: its embedded config lacks the key
+// (exported before the key) or says 1 (exported after it, from an older run), reads as 1, the
+// streams it was trained with, and `eval --policy` writes 1 in its eval file.
 TEST(ShippedModels, ReadAsTrainedWithTheOldStreams) {
   int policies = 0;
   for (const auto& e : fs::recursive_directory_iterator(kSrc + "/models")) {
     if (e.path().extension() != ".policy") continue;
     ++policies;
     const PolicyFile pf = load_policy_file(e.path().string());
-    EXPECT_EQ(pf.config_yaml.find("rng_streams"), std::string::npos) << e.path();
+    const std::size_t key = pf.config_yaml.find("rng_streams:");
+    if (key != std::string::npos) EXPECT_EQ(pf.config_yaml.substr(key, 15), "rng_streams: 1\n") << e.path();
     EXPECT_EQ(parse_stored_config(pf.config_yaml, e.path().string()).task.rng_streams, 1) << e.path();
   }
   EXPECT_GE(policies, 32);
