@@ -9,13 +9,13 @@
 #include <sstream>
 
 #include "cli_test_util.hpp"
+#include "common/serialize.hpp"
 #include "config/config.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/train/checkpoint.hpp"
 #include "experiment/train/train.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
-#include "rl/serialize.hpp"
 
 namespace fs = std::filesystem;
 using namespace huauv;

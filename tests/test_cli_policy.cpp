@@ -17,7 +17,7 @@
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
 #include "rl/policy.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 
 namespace fs = std::filesystem;
 using namespace huauv;
@@ -190,7 +190,7 @@ TEST(PolicyFile, RefusesBadFiles) {
   };
   auto v2 = b;
   v2[8] = 2;  // format version (u32 after the 8-byte magic)
-  expect_refused(v2, "v2.policy", "policy format version 2, this huauv reads version 1");
+  expect_refused(v2, "v2.policy", "policy file format version 2, this huauv reads version 1");
   auto magic = b;
   magic[0] = 'X';
   expect_refused(magic, "magic.policy", "not a huauv policy file (bad magic)");

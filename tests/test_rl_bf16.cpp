@@ -28,7 +28,7 @@
 #include "rl/agent.hpp"
 #include "rl/gemm.hpp"
 #include "rl/mlp.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 #include "rl_test_util.hpp"
 
 using namespace huauv;

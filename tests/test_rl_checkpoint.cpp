@@ -14,7 +14,7 @@
 
 #include "common/rng.hpp"
 #include "rl/agent.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 
 using namespace huauv;
 using namespace huauv::rl;

@@ -2,7 +2,7 @@
 // binary before save/load became one field list per agent (commit 2863446), with the trace of
 // what that agent then did in .trace. Today's code must (1) write the same bytes for the same
 // agent, and (2) load the old file into an agent that acts and learns bit-identically to the
-// old one. Regenerate only for a deliberate format change (bump kCheckpointVersion):
+// old one. Regenerate only for a deliberate format change (bump kAgentFrame.version):
 //   HUAUV_WRITE_FIXTURES=1 build/tests/test_rl_checkpoint_compat
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen AVX-512
 
@@ -18,7 +18,7 @@
 
 #include "common/rng.hpp"
 #include "rl/agent.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 
 using namespace huauv;
 using namespace huauv::rl;

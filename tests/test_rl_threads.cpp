@@ -22,13 +22,13 @@
 #include <vector>
 
 #include "common/rng.hpp"
+#include "common/serialize.hpp"
 #include "rl_test_util.hpp"
 #include "rl/adam.hpp"
 #include "rl/agent.hpp"
 #include "rl/agent_util.hpp"
 #include "rl/gemm.hpp"
 #include "rl/mlp.hpp"
-#include "rl/serialize.hpp"
 #include "rl/thread_pool.hpp"
 
 using namespace huauv;

@@ -13,7 +13,7 @@
 #include "experiment/train/train.hpp"
 #include "io/h5_output.hpp"
 #include "rl/agent.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 
 namespace huauv::test {
 

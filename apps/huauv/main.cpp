@@ -20,8 +20,8 @@
 #include "experiment/policy/policy_file.hpp"
 #include "experiment/eval/select.hpp"
 #include "experiment/version.hpp"
+#include "common/serialize.hpp"
 #include "io/h5_output.hpp"
-#include "rl/serialize.hpp"
 #include "view/view.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 #include "rl/thread_pool.hpp"
 
 namespace huauv::rl {

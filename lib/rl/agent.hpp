@@ -7,7 +7,7 @@
 
 #include "config/names.hpp"  // method_name
 #include "config/params.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 
 namespace huauv::rl {
 

@@ -1,15 +1,14 @@
 #include "rl/agent_util.hpp"
 
-#include <cstring>
 #include <stdexcept>
 
 #include "config/names.hpp"
 
 namespace huauv::rl {
 
-namespace {
-constexpr char kMagic[8] = {'H', 'U', 'A', 'U', 'V', 'A', 'G', 'T'};
+const FrameFormat kAgentFrame{{'H', 'U', 'A', 'U', 'V', 'A', 'G', 'T'}, 1, "agent checkpoint", 1};
 
+namespace {
 std::string shape_str(int out, int in) { return std::to_string(out) + "x" + std::to_string(in); }
 }  // namespace
 
@@ -48,45 +47,14 @@ void check_batch(const ReplayBatch& b, int obs_dim, int act_dim, int n) {
                                 std::to_string(act_dim));
 }
 
-std::size_t begin_checkpoint(ByteWriter& w, Method m) {
-  w.put_bytes(kMagic, sizeof(kMagic));
-  w.put<std::uint32_t>(kCheckpointVersion);
-  w.put<std::uint32_t>(static_cast<std::uint32_t>(m));
-  const std::size_t len_at = w.size();
-  w.put<std::uint64_t>(0);
-  return len_at;
-}
-
-void end_checkpoint(ByteWriter& w, std::size_t begin) {
-  const std::size_t payload_at = begin + sizeof(std::uint64_t);
-  const std::uint64_t len = w.size() - payload_at;
-  w.patch<std::uint64_t>(begin, len);
-  w.put<std::uint64_t>(fnv1a64(w.data() + payload_at, len));
-}
-
-ByteReader open_checkpoint(ByteReader& r, Method m) {
-  char magic[sizeof(kMagic)];
-  r.get_bytes(magic, sizeof(magic), "checkpoint magic");
-  if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
-    throw FormatError("not a huauv agent checkpoint (bad magic bytes)");
-  const auto version = r.get<std::uint32_t>("checkpoint version");
-  if (version != kCheckpointVersion)
-    throw FormatError("checkpoint format version " + std::to_string(version) + " is not supported (expected " +
-                      std::to_string(kCheckpointVersion) + ")");
-  const auto method = r.get<std::uint32_t>("checkpoint method");
+ByteReader open_agent_frame(ByteReader& r, Method m) {
+  const Frame f = read_frame(r, kAgentFrame, FrameEnd::any);
+  const std::uint32_t method = f.head[0];
   if (method != static_cast<std::uint32_t>(m)) {
     const char* got = method <= static_cast<std::uint32_t>(Method::td3) ? method_name(static_cast<Method>(method)) : "unknown";
     throw FormatError(std::string("checkpoint holds a ") + got + " agent but config wants " + method_name(m));
   }
-  const auto len = r.get<std::uint64_t>("checkpoint payload length");
-  if (len > r.remaining() || r.remaining() - len < sizeof(std::uint64_t))
-    throw FormatError("checkpoint truncated: payload of " + std::to_string(len) + " bytes plus checksum, but only " +
-                      std::to_string(r.remaining()) + " bytes remain");
-  ByteReader payload = r.sub(static_cast<std::size_t>(len), "checkpoint payload");
-  const auto sum = r.get<std::uint64_t>("checkpoint checksum");
-  if (sum != fnv1a64(payload.current(), payload.remaining()))
-    throw FormatError("checkpoint checksum mismatch: the blob is corrupt");
-  return payload;
+  return f.payload;
 }
 
 void write_header(ByteWriter& w, int obs_dim, int act_dim, const std::vector<NetShape>& nets,

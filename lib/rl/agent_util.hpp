@@ -10,13 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include "common/framing.hpp"
 #include "common/rng.hpp"
 #include "config/params.hpp"
 #include "rl/adam.hpp"
 #include "rl/mlp.hpp"
 #include "rl/noise.hpp"
 #include "rl/replay.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 #include "rl/thread_pool.hpp"
 
 namespace huauv::rl {
@@ -116,16 +117,9 @@ void write_state_action(T* dst, const S* s, int obs_dim, const S* a, int act_dim
 }
 
 // ---- checkpoints ------------------------------------------------------------------------
-// Envelope: "HUAUVAGT" | u32 version | u32 method | u64 payload bytes | payload | u64 FNV-1a.
-constexpr std::uint32_t kCheckpointVersion = 1;
-
-// Writes the envelope head; returns the offset to pass to end_checkpoint.
-std::size_t begin_checkpoint(ByteWriter& w, Method m);
-// Patches the payload length and appends the checksum.
-void end_checkpoint(ByteWriter& w, std::size_t begin);
-// Validates magic, version, method, length and checksum; returns a reader over the payload.
-ByteReader open_checkpoint(ByteReader& r, Method m);
-
+// The agent's state is a frame (common/framing.hpp) "HUAUVAGT", version 1, whose one head
+// field is the method.
+extern const FrameFormat kAgentFrame;
 struct NetShape {
   std::string name;
   std::vector<int> sizes;  // {in, hidden..., out}
@@ -206,15 +200,17 @@ class LoadArchive {
 // The envelope around fields(SaveArchive&).
 template <class Fields>
 void save_fields(ByteWriter& w, Method m, Fields&& fields) {
-  const std::size_t begin = begin_checkpoint(w, m);
+  const std::size_t begin = begin_frame(w, kAgentFrame, {static_cast<std::uint32_t>(m)});
   SaveArchive ar(w);
   fields(ar);
-  end_checkpoint(w, begin);
+  end_frame(w, begin);
 }
+// The payload of the agent frame at r, which must hold a method-m agent.
+ByteReader open_agent_frame(ByteReader& r, Method m);
 // Opens the envelope, runs fields(LoadArchive&) and requires the payload to end there.
 template <class Fields>
 void load_fields(ByteReader& r, Method m, Fields&& fields) {
-  ByteReader payload = open_checkpoint(r, m);
+  ByteReader payload = open_agent_frame(r, m);
   LoadArchive ar(payload);
   fields(ar);
   if (!payload.at_end())

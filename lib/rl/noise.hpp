@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "common/rng.hpp"
-#include "rl/serialize.hpp"
+#include "common/serialize.hpp"
 
 namespace huauv::rl {
 

@@ -1,7 +1,5 @@
 #include "experiment/policy/policy_file.hpp"
 
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -9,13 +7,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/framing.hpp"
 #include "env/nav_env.hpp"
 #include "experiment/train/checkpoint.hpp"
 #include "experiment/commands.hpp"
 #include "experiment/train/train.hpp"
 #include "experiment/version.hpp"
 #include "io/atomic_file.hpp"
-#include "rl/serialize.hpp"
 
 namespace huauv {
 
@@ -23,8 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr char kMagic[8] = {'H', 'U', 'A', 'U', 'V', 'P', 'O', 'L'};
-constexpr char kCheckpointMagic[8] = {'H', 'U', 'A', 'U', 'V', 'C', 'K', 'P'};
+const FrameFormat kPolicyFrame{{'H', 'U', 'A', 'U', 'V', 'P', 'O', 'L'}, kPolicyFormat, "policy file", 0};
 // The observation and action NavEnv has (docs/model.md §3-§5, env/nav_env.cpp update_observation
 // and the velocity-command bridge). Raw values, no normalisation. A file whose layout text
 // differs was written for another interface and is refused.
@@ -94,6 +91,7 @@ std::vector<KeyValue> interface_values(const ExperimentConfig& c) {
 void save_policy_file(const std::string& path, const PolicyFile& pf) {
   const rl::Mlp<float>& net = pf.policy.actor();
   ByteWriter p;
+  const std::size_t begin = begin_frame(p, kPolicyFrame);
   p.put_string(method_name(pf.policy.method()));
   p.put_string(pf.config_yaml);
   p.put(pf.provenance.train_seed);
@@ -113,41 +111,20 @@ void save_policy_file(const std::string& path, const PolicyFile& pf) {
   p.put(activation_code(net.activation(0)));
   p.put(activation_code(net.activation(net.num_layers() - 1)));
   p.put_array(net.params(), net.num_params());
-  ByteWriter f;
-  f.put_bytes(kMagic, 8);
-  f.put(kPolicyFormat);
-  f.put<std::uint64_t>(p.size());
-  f.put_bytes(p.data(), p.size());
-  f.put(fnv1a64(p.data(), p.size()));
-  const auto& b = f.bytes();
+  end_frame(p, begin);
+  const auto& b = p.bytes();
   io::write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(b.data()), b.size()));
 }
 
-PolicyFile load_policy_file(const std::string& path) {
-  const auto bytes = read_bytes(path);
-  ByteReader r(bytes);
-  char magic[8];
-  if (r.remaining() < 8) throw FormatError(path + ": not a huauv policy file (" + std::to_string(r.remaining()) + " bytes)");
-  r.get_bytes(magic, 8, "magic");
-  if (std::memcmp(magic, kCheckpointMagic, 8) == 0)
+PolicyFile load_policy_file(const std::string& path) { return load_policy_bytes(read_bytes(path), path); }
+
+PolicyFile load_policy_bytes(const std::vector<std::uint8_t>& bytes, const std::string& path) {
+  if (has_magic(bytes.data(), bytes.size(), kCheckpointFrame))
     throw FormatError(path + ": a huauv training checkpoint, not a policy file (use --checkpoint, or "
                              "`huauv export-policy` to make a policy file from it)");
-  if (std::memcmp(magic, kMagic, 8) != 0) throw FormatError(path + ": not a huauv policy file (bad magic)");
-  if (r.remaining() < sizeof(std::uint32_t) + sizeof(std::uint64_t))
-    throw FormatError(path + ": policy file truncated in its header");
-  const auto format = r.get<std::uint32_t>("format version");
-  if (format != kPolicyFormat)
-    throw FormatError(path + ": policy format version " + std::to_string(format) + ", this huauv reads version " +
-                      std::to_string(kPolicyFormat) + " (docs/policy_format.md)");
-  const auto len = r.get<std::uint64_t>("payload length");
-  if (len + sizeof(std::uint64_t) != r.remaining())
-    throw FormatError(path + ": policy file truncated or padded (payload claims " + std::to_string(len) + " bytes, " +
-                      std::to_string(r.remaining()) + " remain including the checksum)");
-  ByteReader pr = r.sub(static_cast<std::size_t>(len), "payload");
-  if (r.get<std::uint64_t>("checksum") != fnv1a64(pr.current(), static_cast<std::size_t>(len)))
-    throw FormatError(path + ": policy file checksum mismatch (corrupt file)");
-
   try {
+    ByteReader file(bytes);
+    ByteReader pr = read_frame(file, kPolicyFrame, FrameEnd::input).payload;
     const Method m = method_from(pr.get_string("method", 16), path);
     std::string config_yaml = pr.get_string("config", 1 << 24);
     PolicyProvenance prov;

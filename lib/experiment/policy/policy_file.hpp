@@ -1,8 +1,8 @@
 // Policy file (docs/policy_format.md): a trained agent's deterministic policy on its own, for
-// shipping (models/) and for `huauv eval --policy`. Magic "HUAUVPOL", format version, payload
-// length, payload, FNV-1a checksum, as the checkpoint; the payload holds the method, the
-// training's resolved config, provenance, the observation/action interface and the actor's
-// float32 weights exactly as in the checkpoint. No critics, optimisers, replay buffer or noise.
+// shipping (models/) and for `huauv eval --policy`. A frame (common/framing.hpp) "HUAUVPOL",
+// version kPolicyFormat, as the checkpoint; the payload holds the method, the training's
+// resolved config, provenance, the observation/action interface and the actor's float32
+// weights exactly as in the checkpoint. No critics, optimisers, replay buffer or noise.
 #pragma once
 #include <cstdint>
 #include <ostream>
@@ -36,6 +36,8 @@ void save_policy_file(const std::string& path, const PolicyFile& p);
 // truncated or corrupt, an interface this binary does not have, or a network that does not
 // have the shape the embedded config's agent builds.
 PolicyFile load_policy_file(const std::string& path);
+// The same from the file's bytes; `path` names it in messages.
+PolicyFile load_policy_bytes(const std::vector<std::uint8_t>& bytes, const std::string& path);
 
 // The policy of CHECKPOINT with its run's resolved config (`config_path`, default the
 // config.yaml of the checkpoint's run directory: beside it, or one level up for

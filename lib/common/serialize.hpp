@@ -1,6 +1,7 @@
-// Binary (de)serialisation for checkpoints: little-endian host PODs appended to a byte vector,
-// and a bounds-checked reader that throws FormatError (never reads past the end, never
-// allocates a size it has not checked against the bytes that remain).
+// Binary (de)serialisation for checkpoints and policy files (framed by common/framing.hpp):
+// little-endian host PODs appended to a byte vector, and a bounds-checked reader that throws
+// FormatError (never reads past the end, never allocates a size it has not checked against the
+// bytes that remain).
 #pragma once
 #include <cstdint>
 #include <cstring>
