@@ -15,6 +15,20 @@ if(HUAUV_NATIVE)
   add_compile_options(-march=native)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Sanitizer build of the whole suite (docs/testing.md): -DHUAUV_SANITIZE=address,undefined, in its
+# own build folder. Every report aborts (no recovery), so a report fails its test.
+set(HUAUV_SANITIZE "" CACHE STRING "Sanitizers (-fsanitize=LIST), e.g. address,undefined; empty: none")
+if(HUAUV_SANITIZE)
+  add_compile_options(-fsanitize=${HUAUV_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HUAUV_SANITIZE})
+  # python3 loads the ASan-built module only with GCC's runtime preloaded; its own allocations
+  # are no leaks of ours. The tests that import the module run with this environment.
+  if(HUAUV_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(HUAUV_PYTHON_SANITIZER_ENV "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)

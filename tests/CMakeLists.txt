@@ -143,7 +143,8 @@ if(HUAUV_PYTHON)
   add_test(NAME docs_examples
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_docs.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
                    ${CMAKE_BINARY_DIR}/docs_examples)
-  set_tests_properties(docs_examples PROPERTIES TIMEOUT 600 COST 500 LABELS docs)
+  set_tests_properties(docs_examples PROPERTIES TIMEOUT 600 COST 500 LABELS docs
+                       ENVIRONMENT "${HUAUV_PYTHON_SANITIZER_ENV}")
 endif()
 
 # `huauv report` on per-seed CSV fixtures: its statistics against values worked by hand and

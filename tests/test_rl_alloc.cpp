@@ -1,7 +1,8 @@
 // update() and act() must not touch the heap once an agent is constructed: every buffer
 // (activations, gradients, GEMM packing, minibatch, noise) is preallocated. malloc is
 // interposed here (forwarding to glibc's __libc_* entry points) to count calls; Eigen and
-// operator new both allocate through it.
+// operator new both allocate through it. Under AddressSanitizer, whose malloc it is, the
+// count comes from the sanitizer's allocation hook instead.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen AVX-512
 
 #include <gtest/gtest.h>
@@ -14,7 +15,26 @@
 #include "common/rng.hpp"
 #include "rl/agent.hpp"
 
-#if defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+#define HUAUV_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang
+#define HUAUV_ASAN 1
+#endif
+#endif
+#if defined(HUAUV_ASAN)
+// The sanitizers' allocation hooks (sanitizer/allocator_interface.h, which GCC does not ship).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void*, std::size_t),
+                                                         void (*)(const volatile void*));
+static std::atomic<long> g_allocs{0};
+static std::atomic<bool> g_counting{false};
+static void on_malloc(const volatile void*, std::size_t) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+}
+static void on_free(const volatile void*) {}
+[[maybe_unused]] static const int g_hooked = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+#define HUAUV_COUNT_ALLOCS 1
+#elif defined(__GLIBC__)
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);

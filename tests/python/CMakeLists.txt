@@ -6,7 +6,8 @@ set(py_env
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     "HUAUV_BIN=$<TARGET_FILE:huauv>"
     "HUAUV_TRACE_BIN=$<TARGET_FILE:nav_env_trace>"
-    "HUAUV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+    "HUAUV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+    ${HUAUV_PYTHON_SANITIZER_ENV})
 file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(t ${py_tests})
   get_filename_component(name ${t} NAME_WE)
