@@ -18,6 +18,18 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # Sanitizer build of the whole suite (docs/testing.md): -DHUAUV_SANITIZE=address,undefined, in its
 # own build folder. Every report aborts (no recovery), so a report fails its test.
 set(HUAUV_SANITIZE "" CACHE STRING "Sanitizers (-fsanitize=LIST), e.g. address,undefined; empty: none")
+# The libFuzzer harnesses (fuzz/, scripts/fuzz.sh): clang, everything instrumented for coverage,
+# under ASan and UBSan unless HUAUV_SANITIZE says otherwise.
+option(HUAUV_FUZZ "Build the libFuzzer harnesses fuzz_* (clang only)" OFF)
+if(HUAUV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HUAUV_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang (scripts/fuzz.sh does)")
+  endif()
+  if(NOT HUAUV_SANITIZE)
+    set(HUAUV_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(HUAUV_SANITIZE)
   add_compile_options(-fsanitize=${HUAUV_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${HUAUV_SANITIZE})
@@ -67,6 +79,7 @@ add_custom_target(huauv_git_commit ALL
 
 add_subdirectory(lib)
 add_subdirectory(apps)
+add_subdirectory(fuzz)
 if(HUAUV_PYTHON)
   add_subdirectory(python)
 endif()

@@ -4,6 +4,8 @@
 #   install_deps.sh           what building, quickstart and the suite without SLURM need
 #   install_deps.sh --slurm   also munge, SLURM 22.05 and Snakemake 7.21 for the workflow and for
 #                             the private one-node cluster of tests/slurm (docs/cluster.md)
+#   install_deps.sh --fuzz    also clang 14 and libFuzzer for scripts/fuzz.sh (docs/testing.md)
+# The test command (scripts/test.sh) takes both groups.
 set -euo pipefail
 PKGS=(
   g++ cmake make pkg-config git
@@ -30,12 +32,16 @@ viewer_npm() {
     (cd "$v" && npm ci --no-audit --no-fund --loglevel=error)
   fi
 }
-# Optional group: the Snakemake workflow and the SLURM test (scripts/cluster/slurm_local.sh).
-if [ "${1:-}" = "--slurm" ]; then
-  PKGS+=(munge slurm-wlm snakemake procps)
-elif [ $# -gt 0 ]; then
-  echo "install_deps: unknown option '$1' (only --slurm)" >&2; exit 2
-fi
+# Optional groups: the Snakemake workflow and the SLURM test (scripts/cluster/slurm_local.sh);
+# the fuzz harnesses (clang's ASan/UBSan runtimes come with clang, libFuzzer's driver with
+# libfuzzer-14-dev).
+for opt in "$@"; do
+  case "$opt" in
+    --slurm) PKGS+=(munge slurm-wlm snakemake procps) ;;
+    --fuzz) PKGS+=(clang libfuzzer-14-dev) ;;
+    *) echo "install_deps: unknown option '$opt' (--slurm, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The test command: installs dependencies (with the optional SLURM group, for the slurm test),
-# builds, and runs the whole suite through CTest.
+# The test command: installs dependencies (with the optional SLURM group, for the slurm test, and
+# the fuzz group), builds, runs the whole suite through CTest, then each fuzz harness for 20 s
+# under ASan and UBSan (scripts/fuzz.sh, docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install_deps.sh --slurm
+./scripts/install_deps.sh --slurm --fuzz
 ./scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
+./scripts/fuzz.sh 20

@@ -21,6 +21,8 @@ foreach(src ${test_srcs})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+# The fuzz harnesses' seed corpora and past finds (fuzz/harness.hpp).
+target_link_libraries(test_fuzz_regressions PRIVATE huauv_fuzz_harness)
 
 # The --quick path of the Table II pipeline (training, 12 evals, report, figures, resume).
 add_test(NAME reproduce_table2_quick

@@ -19,9 +19,10 @@ namespace huauv {
 
 namespace fs = std::filesystem;
 
+const FrameFormat kPolicyFrame{{'H', 'U', 'A', 'U', 'V', 'P', 'O', 'L'}, kPolicyFormat, "policy file", 0};
+
 namespace {
 
-const FrameFormat kPolicyFrame{{'H', 'U', 'A', 'U', 'V', 'P', 'O', 'L'}, kPolicyFormat, "policy file", 0};
 // The observation and action NavEnv has (docs/model.md §3-§5, env/nav_env.cpp update_observation
 // and the velocity-command bridge). Raw values, no normalisation. A file whose layout text
 // differs was written for another interface and is refused.
@@ -88,7 +89,7 @@ std::vector<KeyValue> interface_values(const ExperimentConfig& c) {
 
 }  // namespace
 
-void save_policy_file(const std::string& path, const PolicyFile& pf) {
+std::vector<std::uint8_t> policy_file_bytes(const PolicyFile& pf) {
   const rl::Mlp<float>& net = pf.policy.actor();
   ByteWriter p;
   const std::size_t begin = begin_frame(p, kPolicyFrame);
@@ -112,7 +113,11 @@ void save_policy_file(const std::string& path, const PolicyFile& pf) {
   p.put(activation_code(net.activation(net.num_layers() - 1)));
   p.put_array(net.params(), net.num_params());
   end_frame(p, begin);
-  const auto& b = p.bytes();
+  return p.take();
+}
+
+void save_policy_file(const std::string& path, const PolicyFile& pf) {
+  const auto b = policy_file_bytes(pf);
   io::write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(b.data()), b.size()));
 }
 

@@ -9,12 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "common/framing.hpp"
 #include "config/config.hpp"
 #include "rl/policy.hpp"
 
 namespace huauv {
 
 constexpr std::uint32_t kPolicyFormat = 1;
+extern const FrameFormat kPolicyFrame;
 
 struct PolicyProvenance {
   std::uint64_t train_seed = 0;
@@ -32,6 +34,8 @@ struct PolicyFile {
 };
 
 void save_policy_file(const std::string& path, const PolicyFile& p);
+// The file's bytes (save_policy_file writes them).
+std::vector<std::uint8_t> policy_file_bytes(const PolicyFile& p);
 // Throws FormatError naming `path`: missing, not a policy file, another format version,
 // truncated or corrupt, an interface this binary does not have, or a network that does not
 // have the shape the embedded config's agent builds.

@@ -1,0 +1,7 @@
+// libFuzzer entry point of the checkpoint harness (fuzz/harness.hpp, scripts/fuzz.sh).
+#include "fuzz/harness.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  huauv::fuzz::run_checkpoint(data, size);
+  return 0;
+}

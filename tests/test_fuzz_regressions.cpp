@@ -1,0 +1,96 @@
+// The fuzz harnesses (fuzz/harness.hpp) in the ordinary build: every seed of fuzz/corpus/, a
+// real file, is accepted; every input a fuzzer found (tests/data/fuzz/<harness>/) is refused
+// with the message its fix gives, where it crashed or broke an invariant before.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "fuzz/harness.hpp"
+
+namespace fs = std::filesystem;
+using namespace huauv::fuzz;
+
+namespace {
+
+using Harness = std::string (*)(const std::uint8_t*, std::size_t);
+
+struct Named {
+  const char* name;
+  Harness run;
+};
+const Named kHarnesses[] = {{"config", run_config}, {"checkpoint", run_checkpoint}, {"policy", run_policy}, {"h5", run_h5}};
+
+std::vector<std::uint8_t> bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string run_file(Harness h, const fs::path& p) {
+  const auto b = bytes_of(p);
+  return h(b.data(), b.size());
+}
+
+Harness harness(const std::string& name) {
+  for (const auto& h : kHarnesses)
+    if (name == h.name) return h.run;
+  return nullptr;
+}
+
+// A found input and what the fixed huauv says of it (a part of the message).
+struct Find {
+  const char* harness;
+  const char* file;  // under tests/data/fuzz/<harness>/
+  const char* refusal;
+};
+const std::vector<Find> kFinds = {
+};
+
+}  // namespace
+
+TEST(FuzzCorpus, EverySeedIsAccepted) {
+  for (const auto& h : kHarnesses) {
+    const fs::path dir = fs::path(HUAUV_SOURCE_DIR) / "fuzz" / "corpus" / h.name;
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      EXPECT_EQ(run_file(h.run, e.path()), "") << e.path();
+      ++n;
+    }
+    EXPECT_GE(n, 3) << dir;
+  }
+}
+
+TEST(FuzzCorpus, AFlippedChecksumIsRepairedByTheHarness) {
+  // fix_checksums lets the mutations reach the payload: a corrupted checksum alone loads.
+  auto b = bytes_of(fs::path(HUAUV_SOURCE_DIR) / "fuzz" / "corpus" / "checkpoint" / "sac");
+  b[b.size() - 1] ^= 0xff;
+  EXPECT_EQ(run_checkpoint(b.data(), b.size()), "");
+  // A flipped byte inside the agent's state is caught by the state's own checks, or loads.
+  b[b.size() / 2] ^= 0x01;
+  EXPECT_NO_THROW(run_checkpoint(b.data(), b.size()));
+}
+
+TEST(FuzzFinds, EachIsRefusedByName) {
+  for (const Find& f : kFinds) {
+    const fs::path p = fs::path(HUAUV_SOURCE_DIR) / "tests" / "data" / "fuzz" / f.harness / f.file;
+    ASSERT_TRUE(fs::exists(p)) << p;
+    const std::string msg = run_file(harness(f.harness), p);
+    EXPECT_NE(msg.find(f.refusal), std::string::npos) << p << ": '" << msg << "' lacks '" << f.refusal << "'";
+    EXPECT_FALSE(msg.empty()) << p;
+  }
+}
+
+TEST(FuzzFinds, EveryFileIsListed) {
+  for (const auto& h : kHarnesses) {
+    const fs::path dir = fs::path(HUAUV_SOURCE_DIR) / "tests" / "data" / "fuzz" / h.name;
+    if (!fs::exists(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      bool listed = false;
+      for (const Find& f : kFinds) listed |= h.name == std::string(f.harness) && e.path().filename() == f.file;
+      EXPECT_TRUE(listed) << e.path() << " is not in kFinds";
+    }
+  }
+}
