@@ -47,6 +47,10 @@ struct Find {
   const char* refusal;
 };
 const std::vector<Find> kFinds = {
+    // Found while writing the harnesses, before the fuzzers ran:
+    // aliases of aliases, 564 bytes that stand for 10^9 values, took minutes of CPU to walk;
+    {"config", "alias_bomb", "c0.yaml: the YAML expands to more than 100000 values"},
+    {"config", "alias_bomb_set", ": the YAML expands to more than 100000 values"},
 };
 
 }  // namespace

@@ -223,6 +223,7 @@ void apply_override(Tree& t, const ConfigOverride& o) {
   } catch (const YAML::ParserException& e) {
     throw ConfigError(o.option + ": " + o.key + ": cannot read the value as YAML: " + e.msg);
   }
+  refuse_huge_yaml(value, o.option);
   // KEY.PATH=VALUE as the nested mapping {KEY: {PATH: VALUE}}.
   std::vector<std::string> parts;
   std::stringstream ss(o.key);

@@ -61,6 +61,25 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 namespace {
+// An alias stands for its anchor's whole value, so a few lines of aliases of aliases can stand
+// for billions of values, which every pass over the tree would walk (a fuzzer's find). A
+// document may expand to this many nodes; a resolved config of configs/ has at most about 500.
+constexpr std::size_t kMaxYamlNodes = 100000;
+
+// Whether n expands to at most `budget` nodes (which it uses up).
+bool within_nodes(const YAML::Node& n, std::size_t& budget) {
+  if (budget == 0) return false;
+  --budget;
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      if (!within_nodes(n[i], budget)) return false;
+  } else if (n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it)
+      if (!within_nodes(it->first, budget) || !within_nodes(it->second, budget)) return false;
+  }
+  return true;
+}
+
 // YAML 1.2 requires the keys of a mapping to be unique; yaml-cpp keeps both entries and the
 // merge would silently take the last, so a repeated key (a typo, mostly) is refused.
 void refuse_duplicate_keys(const YAML::Node& n, const std::string& source, const std::string& prefix) {
@@ -85,6 +104,13 @@ void refuse_duplicate_keys(const YAML::Node& n, const std::string& source, const
 }
 }  // namespace
 
+void refuse_huge_yaml(const YAML::Node& n, const std::string& source) {
+  std::size_t budget = kMaxYamlNodes;
+  if (!within_nodes(n, budget))
+    throw ConfigError(source + ": the YAML expands to more than " + std::to_string(kMaxYamlNodes) +
+                      " values (aliases that repeat aliases?)");
+}
+
 YAML::Node load_yaml(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
@@ -94,6 +120,7 @@ YAML::Node load_yaml(const std::string& text, const std::string& source) {
     o << source << ":" << (e.mark.line + 1) << ":" << (e.mark.column + 1) << ": YAML syntax error: " << e.msg;
     throw ConfigError(o.str());
   }
+  refuse_huge_yaml(root, source);
   refuse_duplicate_keys(root, source, "");
   return root;
 }
