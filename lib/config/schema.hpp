@@ -227,7 +227,8 @@ void fields(V& v, AgentParams& p) {
   v("batch_size", p.batch_size, Range{1, 1e6});
   v("buffer_size", p.buffer_size, Range{1, 1e8});
   v("warmup", p.warmup, nonneg);
-  v("updates_per_step", p.updates_per_step, nonneg);
+  // Bounded: the training loop counts a fractional credit down by 1, which past 2^53 never ends.
+  v("updates_per_step", p.updates_per_step, Range{0, 1000});
   v("arrival_repeats", p.arrival_repeats, Range{1, 100});
   v("mirror_augmentation", p.mirror_augmentation);
   v.section("her", p.her);
