@@ -51,8 +51,10 @@ const std::vector<Find> kFinds = {
     // aliases of aliases, 564 bytes that stand for 10^9 values, took minutes of CPU to walk;
     {"config", "alias_bomb", "c0.yaml: the YAML expands to more than 100000 values"},
     {"config", "alias_bomb_set", ": the YAML expands to more than 100000 values"},
-    // an update credit of 1e20 per step never ran down (x - 1 == x past 2^53): training hung.
+    // an update credit of 1e20 per step never ran down (x - 1 == x past 2^53): training hung;
     {"config", "updates_per_step_1e20", "agent.updates_per_step: must be in [0, 1000], got 1e20"},
+    // a crafted checkpoint (checksum recomputed) with an infinite update credit: resume hung.
+    {"checkpoint", "update_credit_inf", "fuzz.ckpt: training counters out of range"},
 };
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "experiment/train/checkpoint.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -58,6 +59,15 @@ CheckpointHeader load_checkpoint_bytes(const std::vector<std::uint8_t>& bytes, c
     loop.update_credit = r.get<double>("update_credit");
     loop.wall_time = r.get<double>("wall_time");
     loop.step_rows = r.get<std::int64_t>("step_rows");
+    // A crafted file passes the checksum: counters out of range would break the resume (an
+    // update credit of inf never runs down), so they are refused here.
+    if (loop.episode < 0 || loop.env_steps < 0 || loop.updates < 0 || loop.step_rows < 0 ||
+        !(loop.update_credit >= 0.0 && loop.update_credit < 1.0) || !(loop.wall_time >= 0.0) ||
+        !std::isfinite(loop.wall_time))
+      throw FormatError("training counters out of range (episode " + std::to_string(loop.episode) + ", env_steps " +
+                        std::to_string(loop.env_steps) + ", updates " + std::to_string(loop.updates) +
+                        ", update_credit " + std::to_string(loop.update_credit) + ", wall_time " +
+                        std::to_string(loop.wall_time) + ", step_rows " + std::to_string(loop.step_rows) + ")");
     agent.load(r);
     if (!r.at_end()) throw FormatError("trailing bytes after the agent state");
   } catch (const FormatError& e) {
