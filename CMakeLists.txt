@@ -42,6 +42,23 @@ if(HUAUV_SANITIZE)
   endif()
 endif()
 
+# Sanitized code runs 2-5x slower, so the tests' time limits are scaled in such a build.
+if(HUAUV_SANITIZE)
+  set(HUAUV_TEST_TIMEOUT_SCALE 4 CACHE STRING "Factor on every test's TIMEOUT")
+else()
+  set(HUAUV_TEST_TIMEOUT_SCALE 1 CACHE STRING "Factor on every test's TIMEOUT")
+endif()
+function(huauv_scale_test_timeouts)  # call at the end of a folder that adds tests
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t ${tests})
+    get_test_property(${t} TIMEOUT limit)
+    if(limit)
+      math(EXPR limit "${limit} * ${HUAUV_TEST_TIMEOUT_SCALE}")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${limit})
+    endif()
+  endforeach()
+endfunction()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
