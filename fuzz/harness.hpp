@@ -42,7 +42,7 @@ std::string run_policy(const std::uint8_t* data, std::size_t size);
 std::string run_h5(const std::uint8_t* data, std::size_t size);
 
 // The --set arguments of the tiny agents the checkpoint harness builds (and
-// fuzz/make_corpus.sh trains): `huauv train quick --set method=M <these>`.
+// fuzz/make_corpus.py trains): `huauv train quick --set method=M <these>`.
 const std::vector<std::string>& tiny_overrides();
 
 // Recomputes the FNV-1a checksum of every huauv frame (common/framing.hpp) whose head and

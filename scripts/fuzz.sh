@@ -61,6 +61,11 @@ for h in "${HARNESSES[@]}"; do
   "build-fuzz/fuzz/fuzz_$h" "${limit[@]}" "${dict[@]}" -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
     -print_final_stats=1 -close_fd_mask=1 -artifact_prefix="$art" "${dirs[@]}" >"$log" 2>&1 || rc=$?
   stats="$(grep -E '^#[0-9]+' "$log" | tail -1 | sed -E 's/^#([0-9]+)[[:space:]]+[A-Z]+[[:space:]]+/\1 execs, /' || true)"
+  # A crashed harness leaves its scratch folder (fuzz/harness.cpp): remove those of dead
+  # processes (another user's stays: kill -0 fails on it, and so does rm).
+  for d in /dev/shm/huauv-fuzz-* "${TMPDIR:-/tmp}"/huauv-fuzz-*; do
+    if [ -d "$d" ] && ! kill -0 "${d##*-}" 2>/dev/null; then rm -rf "$d" 2>/dev/null || true; fi
+  done
   if [ "$rc" -ne 0 ]; then
     echo "fuzz.sh: $h: FOUND a failure (exit $rc): $(ls "$art" | head -3 | sed "s|^|$art|" | tr '\n' ' ')"
     grep -E "ERROR: |runtime error|HarnessFailure|what\(\)|SUMMARY" "$log" | head -5 | sed 's/^/  /'
