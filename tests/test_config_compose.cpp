@@ -287,3 +287,31 @@ TEST(Compose, OldFlatConfigPathsPointToTheirReplacement) {
   EXPECT_NE(e.find("docs/configs.md"), std::string::npos) << e;
   EXPECT_EQ(error_of((d / "elsewhere.yaml").string()), (d / "elsewhere.yaml").string() + ": config file not found");
 }
+
+// A stored config (a run's config.yaml, a policy's embedded config) holds the whole scenario:
+// its tests are exactly those it lists, not those merged over env 1's (a fuzzer's find).
+TEST(Compose, AStoredScenarioHasExactlyItsOwnTests) {
+  const auto d = dir();
+  write(d / "exp" / "one_scn.yaml", "name: one\ntests:\n  only: {start: [0, 0, 2.5], target: [2, 3, -1]}\ntest: only\n");
+  write(d / "exp" / "one.yaml", "scenario: one_scn.yaml\nmethod: lee\n");
+  const ExperimentConfig c = load_config((d / "exp" / "one.yaml").string());
+  ASSERT_EQ(c.scenario.tests.size(), 1u);
+  const std::string dumped = dump_config(c);
+  const ExperimentConfig back = parse_stored_config(dumped, "stored.yaml");
+  ASSERT_EQ(back.scenario.tests.size(), 1u);
+  EXPECT_EQ(back.scenario.tests[0].name, "only");
+  EXPECT_EQ(dump_config(back), dumped);
+  // So a test the scenario lacks is refused, as it is for the config the run was given.
+  try {
+    resolve_stored_config(dumped, "stored.yaml", {parse_set_option("scenario.test=water_air")});
+    ADD_FAILURE() << "env 1's water_air accepted in scenario one";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set scenario.test=water_air: scenario.test: unknown test 'water_air'; scenario one has only");
+  }
+  // env 2's tests, merged over env 1's when composed, are stored and read back as env 2's.
+  const ExperimentConfig e2 = parse_config("scenario: {base: env2, test: water_air}\nmethod: lee\n", "t.yaml");
+  const ExperimentConfig e2_back = parse_stored_config(dump_config(e2), "stored.yaml");
+  ASSERT_EQ(e2_back.scenario.tests.size(), 2u);
+  EXPECT_EQ(e2_back.scenario.tests[1].start, (Vec3d{3.6, -2.4, -1.0}));
+  EXPECT_EQ(dump_config(e2_back), dump_config(e2));
+}

@@ -40,7 +40,8 @@ Harness harness(const std::string& name) {
   return nullptr;
 }
 
-// A found input and what the fixed huauv says of it (a part of the message).
+// A found input and what the fixed huauv says of it (a part of the message), or nullptr where
+// the fixed huauv accepts it and the harness's invariants hold.
 struct Find {
   const char* harness;
   const char* file;  // under tests/data/fuzz/<harness>/
@@ -55,6 +56,9 @@ const std::vector<Find> kFinds = {
     {"config", "updates_per_step_1e20", "agent.updates_per_step: must be in [0, 1000], got 1e20"},
     // a crafted checkpoint (checksum recomputed) with an infinite update credit: resume hung.
     {"checkpoint", "update_credit_inf", "fuzz.ckpt: training counters out of range"},
+    // Found by fuzz_config in 27,030 executions: a scenario file whose only test is air_water
+    // read back, stored, with env 1's water_air too (the dump no longer read back to itself).
+    {"config", "stored_tests_merged", nullptr},
 };
 
 }  // namespace
@@ -81,11 +85,15 @@ TEST(FuzzCorpus, AFlippedChecksumIsRepairedByTheHarness) {
   EXPECT_NO_THROW(run_checkpoint(b.data(), b.size()));
 }
 
-TEST(FuzzFinds, EachIsRefusedByName) {
+TEST(FuzzFinds, EachIsRefusedByNameOrAccepted) {
   for (const Find& f : kFinds) {
     const fs::path p = fs::path(HUAUV_SOURCE_DIR) / "tests" / "data" / "fuzz" / f.harness / f.file;
     ASSERT_TRUE(fs::exists(p)) << p;
-    const std::string msg = run_file(harness(f.harness), p);
+    const std::string msg = run_file(harness(f.harness), p);  // a HarnessFailure fails the test
+    if (!f.refusal) {
+      EXPECT_EQ(msg, "") << p;
+      continue;
+    }
     EXPECT_NE(msg.find(f.refusal), std::string::npos) << p << ": '" << msg << "' lacks '" << f.refusal << "'";
     EXPECT_FALSE(msg.empty()) << p;
   }

@@ -120,6 +120,18 @@ void restore_stored_defaults(Tree& t, const std::string& source) {
   }
 }
 
+// A stored scenario is complete: its named tests replace the default scenario's instead of
+// merging over them, or env 1's tests would come back into a scenario stored without them (a
+// fuzzer's find: `eval --policy --test water_air` flew env 1's poses in a one-test tank).
+void drop_inherited_tests(Tree& t, const std::string& text, const std::string& source) {
+  const YAML::Node stored = load_yaml(text, source);
+  if (!stored.IsMap() || !stored["scenario"] || !stored["scenario"].IsMap() || stored["scenario"]["base"]) return;
+  const YAML::Node tests = stored["scenario"]["tests"];
+  if (!tests || !tests.IsMap()) return;
+  t.root["scenario"]["tests"] = YAML::Node(YAML::NodeType::Map);
+  erase_below(t.origins, "scenario.tests");
+}
+
 // Removes the keys tagged any of `tags` from the tree, so that they read as absent.
 void drop_tagged(Tree& t, unsigned tags) {
   if (!tags) return;
@@ -142,6 +154,7 @@ void drop_tagged(Tree& t, unsigned tags) {
 // A stored config composed as huauv wrote it, with its older forms repaired.
 Tree stored_tree(const std::string& text, const std::string& source) {
   Tree t = start_tree();
+  drop_inherited_tests(t, text, source);
   std::vector<std::filesystem::path> stack;
   compose_text(t, text, Where{source, source, ".", true}, stack);
   restore_stored_tests(t, text, source);
