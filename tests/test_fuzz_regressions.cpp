@@ -59,6 +59,9 @@ const std::vector<Find> kFinds = {
     // Found by fuzz_config in 27,030 executions: a scenario file whose only test is air_water
     // read back, stored, with env 1's water_air too (the dump no longer read back to itself).
     {"config", "stored_tests_merged", nullptr},
+    // Found by fuzz_h5 in 256 executions: a format-1 eval file whose global heap has a free
+    // space of size 0; HDF5 1.10 walked it for good (huauv report hung, SIGTERM or not).
+    {"h5", "global_heap_hang", "eval/e.h5: attribute 'kind' of / (HDF5: driver read request failed"},
 };
 
 }  // namespace

@@ -257,3 +257,36 @@ TEST_F(H5Test, ReadsFormatOneFiles) {
   EXPECT_EQ(rd.get_attr_string("/", "kind"), "eval");
   EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
 }
+
+// HDF5 1.10 walks a global heap's objects by their sizes, unchecked. In h5_format1_eval.h5 the
+// one heap (byte 384, 4096 bytes) starts with object 1 (header at 400, 3454 bytes) and ends
+// with its free space (object 0, header at 4448, 32 bytes). A free space of size 0 never moves
+// the walk on: HDF5 hangs in H5Aread for good (a fuzzer's find, `huauv report`). Object 1 at
+// 5000 bytes overruns the heap, and H5HG_read would copy from past it. Both are refused.
+TEST_F(H5Test, FormatOneHeapsThatHdf5WouldMisreadAreRefused) {
+  const std::string src = std::string(HUAUV_SOURCE_DIR) + "/tests/data/h5_format1_eval.h5";
+  const std::string bytes = slurp(src);
+  const auto u64_at = [&](std::size_t at) {
+    std::uint64_t v;
+    std::memcpy(&v, bytes.data() + at, 8);
+    return v;
+  };
+  ASSERT_EQ(bytes.compare(384, 4, "GCOL"), 0);
+  ASSERT_EQ(u64_at(392), 4096u);
+  ASSERT_EQ(bytes[400], 1);
+  ASSERT_EQ(u64_at(408), 3454u);
+  ASSERT_EQ(bytes[4448], 0);
+  ASSERT_EQ(u64_at(4456), 32u);
+  int n = 0;
+  for (const auto& [at, value] : {std::pair<std::size_t, std::uint64_t>{4456, 0}, {408, 5000}}) {
+    std::string damaged = bytes;
+    std::memcpy(damaged.data() + at, &value, 8);
+    const std::string p = file("heap" + std::to_string(n++) + ".h5");
+    std::ofstream(p, std::ios::binary) << damaged;
+    H5Reader rd(p);  // the heap is read with the first string
+    EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
+    const std::string e = bad_file_error([&] { rd.get_attr_string("/", "kind"); });
+    EXPECT_NE(e.find("cannot read " + p), std::string::npos) << at << ": " << e;
+    EXPECT_NE(e.find("kind"), std::string::npos) << at << ": " << e;
+  }
+}

@@ -7,6 +7,9 @@
 // the caller checks IoGuard::error after each operation and throws IoError. The file closes
 // cleanly; on disk it keeps whatever its writes up to the failure left (like a kill during a
 // write, docs/hdf5_schema.md), and a .partial is deleted.
+//
+// Readers use it too (no guard): a read of a global heap collection that HDF5 1.10 would walk
+// forever, or past its end, fails instead (heap_walk_ends in the .cpp).
 #pragma once
 #include <hdf5.h>
 
@@ -18,7 +21,7 @@ struct IoGuard {
 };
 
 // A file access property list using the guarded driver, reporting to `guard` (which must
-// outlive the file). `driver` receives the registration, to pass to release_guarded_driver()
+// outlive the file; nullptr for a file opened read-only). `driver` receives the registration, to pass to release_guarded_driver()
 // once the file is closed. Returns a negative id on failure.
 hid_t guarded_fapl(IoGuard* guard, hid_t* driver);
 void release_guarded_driver(hid_t driver) noexcept;

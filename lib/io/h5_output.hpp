@@ -246,8 +246,10 @@ class H5Reader {
  private:
   template <class T>
   Matrix<T> read_matrix(const std::string& dataset, bool require_1d) const;
+  void close() noexcept;
   std::string path_;
-  std::int64_t fid_ = -1;  // hid_t
+  std::int64_t fid_ = -1;     // hid_t
+  std::int64_t driver_ = -1;  // hid_t of the file driver (h5_guarded_driver.hpp)
 };
 
 }  // namespace huauv::io

@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "io/h5_attributes.hpp"
+#include "io/h5_guarded_driver.hpp"
 
 namespace fs = std::filesystem;
 
@@ -13,25 +14,34 @@ H5Reader::H5Reader(const std::string& path) : path_(path) {
   reading([&] {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw IoError("cannot open " + path + ": no such file");
-    fid_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (fid_ < 0) fail("cannot open " + path + " for reading");
+    // The guarded driver reads as sec2 does, and refuses global heaps HDF5 would hang on.
+    hid_t driver = -1;
+    Plist fapl(guarded_fapl(nullptr, &driver));
+    driver_ = driver;
+    if (!fapl.ok()) fail("cannot create file access property list for " + path);
+    fid_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
+    if (fid_ < 0) {
+      release_guarded_driver(std::exchange(driver_, -1));
+      fail("cannot open " + path + " for reading");
+    }
   });
 }
 H5Reader::H5Reader(H5Reader&& o) noexcept
-    : path_(std::move(o.path_)), fid_(std::exchange(o.fid_, -1)) {}
+    : path_(std::move(o.path_)), fid_(std::exchange(o.fid_, -1)), driver_(std::exchange(o.driver_, -1)) {}
 H5Reader& H5Reader::operator=(H5Reader&& o) noexcept {
   if (this != &o) {
-    if (fid_ >= 0) H5Fclose(fid_);
+    close();
     path_ = std::move(o.path_);
     fid_ = std::exchange(o.fid_, -1);
+    driver_ = std::exchange(o.driver_, -1);
   }
   return *this;
 }
-H5Reader::~H5Reader() {
-  if (fid_ >= 0) {
-    ErrGuard g;
-    H5Fclose(fid_);
-  }
+H5Reader::~H5Reader() { close(); }
+void H5Reader::close() noexcept {
+  ErrGuard g;
+  if (fid_ >= 0) H5Fclose(std::exchange(fid_, -1));
+  release_guarded_driver(std::exchange(driver_, -1));
 }
 
 bool H5Reader::exists(const std::string& path) const {
