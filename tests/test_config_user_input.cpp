@@ -1,5 +1,6 @@
 // What a newcomer types (issue 29): a key written twice is refused with both places, and a
-// scenario file given where an experiment is expected runs as `scenario: FILE`.
+// scenario file given where an experiment is expected runs as `scenario: FILE`; YAML that nests
+// without end (an alias inside its own anchor) is refused by name.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -75,4 +76,27 @@ TEST(ScenarioFileAsConfig, RunsAsThatScenarioWithEveryOtherKeyAtItsDefault) {
   // A bad key in the scenario file is named there.
   write(d / "bad.yaml", "base: env1\nrisers: [{x: 1, y: 1, radius: -1, z_min: 0, z_max: 1}]\n");
   EXPECT_NE(error_of((d / "bad.yaml").string()).find("radius"), std::string::npos) << error_of((d / "bad.yaml").string());
+}
+
+// Aliases are expanded by every walk over the tree: an alias inside its own anchor nests without
+// end, and ran the walks out of stack (a fuzzer's find). A value 101 levels below the top is
+// refused by name; at 100 it reaches the key checks.
+TEST(YamlLimits, AnAliasInsideItsOwnAnchorAndDeepNestingAreRefused) {
+  const auto d = dir();
+  write(d / "self.yaml", "scenario: env1\nmethod: lee\nx: &a [1, *a]\n");
+  EXPECT_EQ(error_of((d / "self.yaml").string()),
+            (d / "self.yaml").string() + ": the YAML nests more than 100 levels deep (an alias inside its own anchor?)");
+  const auto nested = [](int levels) { return std::string(levels, '[') + std::string(levels, ']'); };
+  write(d / "deep.yaml", "scenario: env1\nmethod: lee\nx: " + nested(101) + "\n");
+  EXPECT_NE(error_of((d / "deep.yaml").string()).find("nests more than 100 levels deep"), std::string::npos);
+  write(d / "shallow.yaml", "scenario: env1\nmethod: lee\nx: " + nested(100) + "\n");
+  const std::string e = error_of((d / "shallow.yaml").string());
+  EXPECT_EQ(e.find("nests more than"), std::string::npos) << e;
+  EXPECT_NE(e.find("shallow.yaml:3:1: x: unknown key"), std::string::npos) << e;
+  try {
+    resolve_config("default", {parse_set_option("seed=&a [*a]")});
+    ADD_FAILURE() << "--set with an alias inside its own anchor accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set seed=&a [*a]: the YAML nests more than 100 levels deep (an alias inside its own anchor?)");
+  }
 }

@@ -59,9 +59,15 @@ const std::vector<Find> kFinds = {
     // Found by fuzz_config in 27,030 executions: a scenario file whose only test is air_water
     // read back, stored, with env 1's water_air too (the dump no longer read back to itself).
     {"config", "stored_tests_merged", nullptr},
-    // Found by fuzz_h5 in 256 executions: a format-1 eval file whose global heap has a free
+    // Found by fuzz_config after 3,753 executions: an alias inside its own anchor; the node
+    // count's walk recursed until the stack ran out (ASan: stack-overflow).
+    {"config", "alias_in_own_anchor", "c0.yaml: the YAML nests more than 100 levels deep"},
+    // Found by fuzz_h5 after 256 executions: a format-1 eval file whose global heap has a free
     // space of size 0; HDF5 1.10 walked it for good (huauv report hung, SIGTERM or not).
     {"h5", "global_heap_hang", "eval/e.h5: attribute 'kind' of / (HDF5: driver read request failed"},
+    // Found by fuzz_h5 after 2,391 executions: an object header whose size asks HDF5 for 8 TiB.
+    // HDF5 reports the failed malloc; ASan aborted on it (fuzz/harness.cpp sets its options).
+    {"h5", "header_size_8tib", "eval/e.h5: cannot open / (HDF5: memory allocation failed"},
 };
 
 }  // namespace

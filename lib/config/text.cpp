@@ -65,19 +65,27 @@ namespace {
 // for billions of values, which every pass over the tree would walk (a fuzzer's find). A
 // document may expand to this many nodes; a resolved config of configs/ has at most about 500.
 constexpr std::size_t kMaxYamlNodes = 100000;
+// An alias inside its own anchor (`x: &a [*a]`) nests without end, and the walks recurse: they
+// ran out of stack before the node budget did (a fuzzer's find). configs/ nest 5 deep at most.
+constexpr int kMaxYamlDepth = 100;
 
-// Whether n expands to at most `budget` nodes (which it uses up).
-bool within_nodes(const YAML::Node& n, std::size_t& budget) {
-  if (budget == 0) return false;
+enum class Expansion { ok, too_many, too_deep };
+
+// Whether n expands to at most `budget` nodes (which it uses up), kMaxYamlDepth deep.
+Expansion expansion(const YAML::Node& n, std::size_t& budget, int depth) {
+  if (depth > kMaxYamlDepth) return Expansion::too_deep;
+  if (budget == 0) return Expansion::too_many;
   --budget;
+  Expansion e = Expansion::ok;
   if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i)
-      if (!within_nodes(n[i], budget)) return false;
+    for (std::size_t i = 0; i < n.size() && e == Expansion::ok; ++i) e = expansion(n[i], budget, depth + 1);
   } else if (n.IsMap()) {
-    for (auto it = n.begin(); it != n.end(); ++it)
-      if (!within_nodes(it->first, budget) || !within_nodes(it->second, budget)) return false;
+    for (auto it = n.begin(); it != n.end() && e == Expansion::ok; ++it) {
+      e = expansion(it->first, budget, depth + 1);
+      if (e == Expansion::ok) e = expansion(it->second, budget, depth + 1);
+    }
   }
-  return true;
+  return e;
 }
 
 // YAML 1.2 requires the keys of a mapping to be unique; yaml-cpp keeps both entries and the
@@ -106,9 +114,13 @@ void refuse_duplicate_keys(const YAML::Node& n, const std::string& source, const
 
 void refuse_huge_yaml(const YAML::Node& n, const std::string& source) {
   std::size_t budget = kMaxYamlNodes;
-  if (!within_nodes(n, budget))
+  const Expansion e = expansion(n, budget, 0);
+  if (e == Expansion::too_many)
     throw ConfigError(source + ": the YAML expands to more than " + std::to_string(kMaxYamlNodes) +
                       " values (aliases that repeat aliases?)");
+  if (e == Expansion::too_deep)
+    throw ConfigError(source + ": the YAML nests more than " + std::to_string(kMaxYamlDepth) +
+                      " levels deep (an alias inside its own anchor?)");
 }
 
 YAML::Node load_yaml(const std::string& text, const std::string& source) {

@@ -21,7 +21,8 @@ std::string range_text(const Range& r);  // "in [0, 1]", "> 0", "finite"
 bool in_range(double x, const Range& r);
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
-// A document that expands (aliases included) to over 10^5 values is a ConfigError naming source.
+// A document that expands (aliases included) to over 10^5 values, or nests over 100 levels
+// deep, is a ConfigError naming source.
 void refuse_huge_yaml(const YAML::Node& n, const std::string& source);
 // YAML text -> tree; a syntax error, a repeated key or an expansion refuse_huge_yaml refuses is
 // a ConfigError naming source (and line:col where there is one).
