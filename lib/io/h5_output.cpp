@@ -63,8 +63,9 @@ void detail::FileState::close_file() {
   }
   release_tables();
   const herr_t rc = H5Fclose(std::exchange(fid, -1));
+  const std::string d = rc < 0 ? h5_detail() : "";  // before the unregister call clears it
   release_guarded_driver(std::exchange(driver, -1));
-  if (rc < 0) fail("cannot close " + path);
+  if (rc < 0) throw IoError("cannot close " + path + (d.empty() ? "" : " (HDF5: " + d + ")"));
   check_io();  // the last writes, made while closing
 }
 

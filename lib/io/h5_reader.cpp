@@ -21,8 +21,11 @@ H5Reader::H5Reader(const std::string& path) : path_(path) {
     if (!fapl.ok()) fail("cannot create file access property list for " + path);
     fid_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
     if (fid_ < 0) {
+      // HDF5's stack first: unregistering the driver, an API call, clears it.
+      const std::string d = h5_detail();
       release_guarded_driver(std::exchange(driver_, -1));
-      fail("cannot open " + path + " for reading");
+      const std::string what = "cannot open " + path + " for reading";
+      throw IoError(d.empty() ? what : what + " (HDF5: " + d + ")");
     }
   });
 }
