@@ -256,11 +256,14 @@ std::string run_h5(const std::uint8_t* data, std::size_t size) {
     run_eval_command(LoadedConfig{resolve_config("default").cfg, "<default>"}, cmd, stop, log);
     return p;
   }();
-  const fs::path run = scratch() / "run";
-  std::error_code ec;
-  fs::remove_all(run, ec);
-  fs::create_directories(run / "eval");
-  fs::copy_file(good, run / "eval" / "a.h5");
+  // The run folder is made once: the report reads only eval/*.h5 and train/*/train.h5, and
+  // rewrites its outputs, so a.h5 and the outputs of the previous input change nothing.
+  static const fs::path run = [] {
+    const fs::path r = scratch() / "run";
+    fs::create_directories(r / "eval");
+    fs::copy_file(good, r / "eval" / "a.h5", fs::copy_options::overwrite_existing);
+    return r;
+  }();
   write_bytes(run / "eval" / "e.h5", data, size);
   write_bytes(run / "train" / "r" / "train.h5", data, size);
   std::ostringstream out;
