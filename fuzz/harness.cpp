@@ -22,13 +22,7 @@
 #include "io/h5_output.hpp"
 #include "rl/agent_util.hpp"
 
-// The sanitizers' settings wherever the harnesses run (fuzz_*, test_fuzz_regressions), read at
-// start-up before ASAN_OPTIONS and LSAN_OPTIONS. A failed malloc returns NULL, as it does without
-// ASan: HDF5 allocates what a damaged size field says (8 TiB) and reports the failure; ASan's
-// default aborts. HDF5 1.10 then loses the partly loaded object; huauv closes its handles by
-// RAII and HDF5 frees at exit any left open, so a leak inside libhdf5 is libhdf5's.
-extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
-extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
+// The sanitizers' settings for HDF5's damaged-size mallocs and leaks: lib/io/h5_handles.cpp.
 
 namespace huauv::fuzz {
 

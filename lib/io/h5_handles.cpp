@@ -2,6 +2,15 @@
 
 #include <cstring>
 
+// The sanitizers' settings in every sanitized binary that reads HDF5 (huauv, the tests, the
+// fuzz harnesses); read at start-up, before ASAN_OPTIONS and LSAN_OPTIONS; unused otherwise. A
+// failed malloc returns NULL, as it does without ASan: HDF5 allocates what a damaged size field
+// says (8 TiB) and reports the failure; ASan's default aborts. HDF5 1.10 then loses the partly
+// loaded object; huauv closes its handles by RAII and HDF5 frees at exit any left open, so a leak
+// inside libhdf5 is libhdf5's (a damaged object header: 56 bytes, test_io_h5_format).
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
+extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
+
 namespace huauv::io {
 
 const char* dtype_name(DType t) {
