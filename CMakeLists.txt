@@ -15,6 +15,49 @@ if(HUAUV_NATIVE)
   add_compile_options(-march=native)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Sanitizer build of the whole suite (docs/testing.md): -DHUAUV_SANITIZE=address,undefined, in its
+# own build folder. Every report aborts (no recovery), so a report fails its test.
+set(HUAUV_SANITIZE "" CACHE STRING "Sanitizers (-fsanitize=LIST), e.g. address,undefined; empty: none")
+# The libFuzzer harnesses (fuzz/, scripts/fuzz.sh): clang, everything instrumented for coverage,
+# under ASan and UBSan unless HUAUV_SANITIZE says otherwise.
+option(HUAUV_FUZZ "Build the libFuzzer harnesses fuzz_* (clang only)" OFF)
+if(HUAUV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HUAUV_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang (scripts/fuzz.sh does)")
+  endif()
+  if(NOT HUAUV_SANITIZE)
+    set(HUAUV_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(HUAUV_SANITIZE)
+  add_compile_options(-fsanitize=${HUAUV_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HUAUV_SANITIZE})
+  # python3 loads the ASan-built module only with GCC's runtime preloaded; its own allocations
+  # are no leaks of ours. The tests that import the module run with this environment.
+  if(HUAUV_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(HUAUV_PYTHON_SANITIZER_ENV "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+endif()
+
+# Sanitized code runs 2-5x slower, so the tests' time limits are scaled in such a build.
+if(HUAUV_SANITIZE)
+  set(HUAUV_TEST_TIMEOUT_SCALE 4 CACHE STRING "Factor on every test's TIMEOUT")
+else()
+  set(HUAUV_TEST_TIMEOUT_SCALE 1 CACHE STRING "Factor on every test's TIMEOUT")
+endif()
+function(huauv_scale_test_timeouts)  # call at the end of a folder that adds tests
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t ${tests})
+    get_test_property(${t} TIMEOUT limit)
+    if(limit)
+      math(EXPR limit "${limit} * ${HUAUV_TEST_TIMEOUT_SCALE}")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${limit})
+    endif()
+  endforeach()
+endfunction()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
@@ -53,6 +96,7 @@ add_custom_target(huauv_git_commit ALL
 
 add_subdirectory(lib)
 add_subdirectory(apps)
+add_subdirectory(fuzz)
 if(HUAUV_PYTHON)
   add_subdirectory(python)
 endif()

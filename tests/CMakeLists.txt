@@ -19,8 +19,11 @@ foreach(src ${test_srcs})
     target_compile_definitions(${name} PRIVATE HUAUV_BINARY="$<TARGET_FILE:huauv>")
     add_dependencies(${name} huauv)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  math(EXPR case_timeout "300 * ${HUAUV_TEST_TIMEOUT_SCALE}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${case_timeout})
 endforeach()
+# The fuzz harnesses' seed corpora and past finds (fuzz/harness.hpp).
+target_link_libraries(test_fuzz_regressions PRIVATE huauv_fuzz_harness)
 
 # The --quick path of the Table II pipeline (training, 12 evals, report, figures, resume).
 add_test(NAME reproduce_table2_quick
@@ -149,7 +152,8 @@ if(HUAUV_PYTHON)
   add_test(NAME docs_examples
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_docs.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
                    ${CMAKE_BINARY_DIR}/docs_examples)
-  set_tests_properties(docs_examples PROPERTIES TIMEOUT 600 COST 500 LABELS docs)
+  set_tests_properties(docs_examples PROPERTIES TIMEOUT 600 COST 500 LABELS docs
+                       ENVIRONMENT "${HUAUV_PYTHON_SANITIZER_ENV}")
 endif()
 
 # `huauv report` on per-seed CSV fixtures: its statistics against values worked by hand and
@@ -203,3 +207,4 @@ endif()
 if(HUAUV_PYTHON)
   add_subdirectory(python)
 endif()
+huauv_scale_test_timeouts()

@@ -1,20 +1,22 @@
 // Policy file (docs/policy_format.md): a trained agent's deterministic policy on its own, for
-// shipping (models/) and for `huauv eval --policy`. Magic "HUAUVPOL", format version, payload
-// length, payload, FNV-1a checksum, as the checkpoint; the payload holds the method, the
-// training's resolved config, provenance, the observation/action interface and the actor's
-// float32 weights exactly as in the checkpoint. No critics, optimisers, replay buffer or noise.
+// shipping (models/) and for `huauv eval --policy`. A frame (common/framing.hpp) "HUAUVPOL",
+// version kPolicyFormat, as the checkpoint; the payload holds the method, the training's
+// resolved config, provenance, the observation/action interface and the actor's float32
+// weights exactly as in the checkpoint. No critics, optimisers, replay buffer or noise.
 #pragma once
 #include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "common/framing.hpp"
 #include "config/config.hpp"
 #include "rl/policy.hpp"
 
 namespace huauv {
 
 constexpr std::uint32_t kPolicyFormat = 1;
+extern const FrameFormat kPolicyFrame;
 
 struct PolicyProvenance {
   std::uint64_t train_seed = 0;
@@ -32,10 +34,14 @@ struct PolicyFile {
 };
 
 void save_policy_file(const std::string& path, const PolicyFile& p);
+// The file's bytes (save_policy_file writes them).
+std::vector<std::uint8_t> policy_file_bytes(const PolicyFile& p);
 // Throws FormatError naming `path`: missing, not a policy file, another format version,
 // truncated or corrupt, an interface this binary does not have, or a network that does not
 // have the shape the embedded config's agent builds.
 PolicyFile load_policy_file(const std::string& path);
+// The same from the file's bytes; `path` names it in messages.
+PolicyFile load_policy_bytes(const std::vector<std::uint8_t>& bytes, const std::string& path);
 
 // The policy of CHECKPOINT with its run's resolved config (`config_path`, default the
 // config.yaml of the checkpoint's run directory: beside it, or one level up for

@@ -1,0 +1,121 @@
+// The fuzz harnesses (fuzz/harness.hpp) in the ordinary build: every seed of fuzz/corpus/, a
+// real file, is accepted; every input a fuzzer found (tests/data/fuzz/<harness>/) is refused
+// with the message its fix gives, where it crashed or broke an invariant before.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "fuzz/harness.hpp"
+
+namespace fs = std::filesystem;
+using namespace huauv::fuzz;
+
+namespace {
+
+using Harness = std::string (*)(const std::uint8_t*, std::size_t);
+
+struct Named {
+  const char* name;
+  Harness run;
+};
+const Named kHarnesses[] = {{"config", run_config}, {"checkpoint", run_checkpoint}, {"policy", run_policy}, {"h5", run_h5}};
+
+std::vector<std::uint8_t> bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string run_file(Harness h, const fs::path& p) {
+  const auto b = bytes_of(p);
+  return h(b.data(), b.size());
+}
+
+Harness harness(const std::string& name) {
+  for (const auto& h : kHarnesses)
+    if (name == h.name) return h.run;
+  return nullptr;
+}
+
+// A found input and what the fixed huauv says of it (a part of the message), or nullptr where
+// the fixed huauv accepts it and the harness's invariants hold.
+struct Find {
+  const char* harness;
+  const char* file;  // under tests/data/fuzz/<harness>/
+  const char* refusal;
+};
+const std::vector<Find> kFinds = {
+    // Found while writing the harnesses, before the fuzzers ran:
+    // aliases of aliases, 564 bytes that stand for 10^9 values, took minutes of CPU to walk;
+    {"config", "alias_bomb", "c0.yaml: the YAML expands to more than 100000 values"},
+    {"config", "alias_bomb_set", ": the YAML expands to more than 100000 values"},
+    // an update credit of 1e20 per step never ran down (x - 1 == x past 2^53): training hung;
+    {"config", "updates_per_step_1e20", "agent.updates_per_step: must be in [0, 1000], got 1e20"},
+    // a crafted checkpoint (checksum recomputed) with an infinite update credit: resume hung.
+    {"checkpoint", "update_credit_inf", "fuzz.ckpt: training counters out of range"},
+    // Found by fuzz_config in 27,030 executions: a scenario file whose only test is air_water
+    // read back, stored, with env 1's water_air too (the dump no longer read back to itself).
+    {"config", "stored_tests_merged", nullptr},
+    // Found by fuzz_config after 3,753 executions: an alias inside its own anchor; the node
+    // count's walk recursed until the stack ran out (ASan: stack-overflow).
+    {"config", "alias_in_own_anchor", "c0.yaml: the YAML nests more than 100 levels deep"},
+    // Found by fuzz_h5 after 256 executions: a format-1 eval file whose global heap has a free
+    // space of size 0; HDF5 1.10 walked it for good (huauv report hung, SIGTERM or not).
+    {"h5", "global_heap_hang", "eval/e.h5: attribute 'kind' of / (HDF5: driver read request failed"},
+    // Found by fuzz_h5 after 2,391 executions: an object header whose size asks HDF5 for 8 TiB.
+    // HDF5 reports the failed malloc; ASan aborted on it (fuzz/harness.cpp sets its options).
+    {"h5", "header_size_8tib", "eval/e.h5: cannot open / (HDF5: memory allocation failed"},
+};
+
+}  // namespace
+
+TEST(FuzzCorpus, EverySeedIsAccepted) {
+  for (const auto& h : kHarnesses) {
+    const fs::path dir = fs::path(HUAUV_SOURCE_DIR) / "fuzz" / "corpus" / h.name;
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      EXPECT_EQ(run_file(h.run, e.path()), "") << e.path();
+      ++n;
+    }
+    EXPECT_GE(n, 3) << dir;
+  }
+}
+
+TEST(FuzzCorpus, AFlippedChecksumIsRepairedByTheHarness) {
+  // fix_checksums lets the mutations reach the payload: a corrupted checksum alone loads.
+  auto b = bytes_of(fs::path(HUAUV_SOURCE_DIR) / "fuzz" / "corpus" / "checkpoint" / "sac");
+  b[b.size() - 1] ^= 0xff;
+  EXPECT_EQ(run_checkpoint(b.data(), b.size()), "");
+  // A flipped byte inside the agent's state is caught by the state's own checks, or loads.
+  b[b.size() / 2] ^= 0x01;
+  EXPECT_NO_THROW(run_checkpoint(b.data(), b.size()));
+}
+
+TEST(FuzzFinds, EachIsRefusedByNameOrAccepted) {
+  for (const Find& f : kFinds) {
+    const fs::path p = fs::path(HUAUV_SOURCE_DIR) / "tests" / "data" / "fuzz" / f.harness / f.file;
+    ASSERT_TRUE(fs::exists(p)) << p;
+    const std::string msg = run_file(harness(f.harness), p);  // a HarnessFailure fails the test
+    if (!f.refusal) {
+      EXPECT_EQ(msg, "") << p;
+      continue;
+    }
+    EXPECT_NE(msg.find(f.refusal), std::string::npos) << p << ": '" << msg << "' lacks '" << f.refusal << "'";
+    EXPECT_FALSE(msg.empty()) << p;
+  }
+}
+
+TEST(FuzzFinds, EveryFileIsListed) {
+  for (const auto& h : kHarnesses) {
+    const fs::path dir = fs::path(HUAUV_SOURCE_DIR) / "tests" / "data" / "fuzz" / h.name;
+    if (!fs::exists(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      bool listed = false;
+      for (const Find& f : kFinds) listed |= h.name == std::string(f.harness) && e.path().filename() == f.file;
+      EXPECT_TRUE(listed) << e.path() << " is not in kFinds";
+    }
+  }
+}
