@@ -139,11 +139,11 @@ Vector3 NavEnv::sample_tank_point(bool water, const std::vector<Vector3>& avoid,
     double x, y;
     // Only a config with an edge fraction draws the extra numbers, so 0 keeps every earlier run.
     if (t.tank_edge_fraction > 0.0 && rng.uniform(0.0, 1.0) < t.tank_edge_fraction) {
-      const double wall = rng.uniform(0.0, 4.0), along = rng.uniform(-half, half);
-      const double depth = rng.uniform(band_lo, half);  // from the centre towards the wall
-      const double side = wall < 2.0 ? 1.0 : -1.0;
-      x = std::fmod(wall, 2.0) < 1.0 ? side * depth : along;
-      y = std::fmod(wall, 2.0) < 1.0 ? along : side * depth;
+      const int wall = static_cast<int>(rng.uniform(0.0, 4.0));  // +x, +y, -x, -y
+      const double along = rng.uniform(-half, half);
+      const double depth = (wall < 2 ? 1.0 : -1.0) * rng.uniform(band_lo, half);  // centre towards the wall
+      x = wall % 2 == 0 ? depth : along;
+      y = wall % 2 == 0 ? along : depth;
     } else {
       x = rng.uniform(-half, half);
       y = rng.uniform(-half, half);
