@@ -8,6 +8,7 @@
 #include "config/config.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "config/resolve.hpp"
@@ -95,26 +96,35 @@ void restore_stored_tests(Tree& t, const std::string& text, const std::string& s
       Origin{source + ", named tests of the built-in " + n, source, YAML::Mark::null_mark(), 0, false};
 }
 
+// The mapping that holds a dotted path's last key: none where a mapping on the way is absent
+// (with `create`, an absent one is made empty) or is not a mapping.
+std::optional<YAML::Node> parent_map(const YAML::Node& root, const std::string& path, bool create) {
+  YAML::Node n = root;
+  std::string::size_type from = 0, dot;
+  while ((dot = path.find('.', from)) != std::string::npos) {
+    const std::string k = path.substr(from, dot - from);
+    const YAML::Node& parent = n;  // a const lookup adds no key
+    if (create && !parent[k]) n[k] = YAML::Node(YAML::NodeType::Map);
+    const YAML::Node child = parent[k];
+    if (!child || !child.IsMap()) return std::nullopt;
+    n.reset(child);  // reset, not =: assignment would write into the tree
+    from = dot + 1;
+  }
+  return n;
+}
+
+std::string leaf_key(const std::string& path) { return path.substr(path.rfind('.') + 1); }
+
 // The keys of kStoredDefaults that the stored config lacks, set to the value the binaries before
 // the key ran with (a missing section is created).
 void restore_stored_defaults(Tree& t, const std::string& source) {
   for (const StoredDefault& d : kStoredDefaults) {
     const std::string path = d.path;
-    YAML::Node n = t.root;
-    bool map = true;
-    std::string::size_type from = 0, dot;
-    while (map && (dot = path.find('.', from)) != std::string::npos) {
-      const std::string k = path.substr(from, dot - from);
-      const YAML::Node& parent = n;  // a const lookup adds no key
-      if (!parent[k]) n[k] = YAML::Node(YAML::NodeType::Map);
-      const YAML::Node child = parent[k];
-      map = child.IsMap();  // else the parser names the bad section
-      if (map) n.reset(child);  // reset, not =: assignment would write into the tree
-      from = dot + 1;
-    }
-    const YAML::Node& parent = n;
-    if (!map || parent[path.substr(from)]) continue;
-    n[path.substr(from)] = YAML::Load(d.value);
+    std::optional<YAML::Node> n = parent_map(t.root, path, true);  // none: the parser names the bad section
+    if (!n) continue;
+    const YAML::Node& parent = *n;  // a const lookup adds no key
+    if (parent[leaf_key(path)]) continue;
+    (*n)[leaf_key(path)] = YAML::Load(d.value);
     const std::string who = source + " (" + d.why + ")";
     t.origins[path] = Origin{who, who, YAML::Mark::null_mark(), 0, false};
   }
@@ -136,17 +146,7 @@ void drop_inherited_tests(Tree& t, const std::string& text, const std::string& s
 void drop_tagged(Tree& t, unsigned tags) {
   if (!tags) return;
   for (const std::string& path : keys_tagged(tags)) {
-    YAML::Node n = t.root;
-    bool found = true;
-    std::string::size_type from = 0, dot;
-    while (found && (dot = path.find('.', from)) != std::string::npos) {
-      const YAML::Node& parent = n;  // a const lookup adds no key
-      const YAML::Node child = parent[path.substr(from, dot - from)];
-      found = child && child.IsMap();
-      if (found) n.reset(child);  // reset, not =: assignment would write into the tree
-      from = dot + 1;
-    }
-    if (found) n.remove(path.substr(from));
+    if (std::optional<YAML::Node> n = parent_map(t.root, path, false)) n->remove(leaf_key(path));
     erase_below(t.origins, path);
   }
 }
