@@ -1,7 +1,8 @@
-# The ablation of results/navigator/ on env-1 DDPG (docs/navigator.md): relabelling alone,
-# checkpoint choice alone, whole-tank targets from the fixed start, the navigator with
-# relabelling, and the navigator with half its starts and targets along the walls, each run's checkpoint chosen on the validation pairs; the navigator itself and the
-# headline preset are the other arms (configs/sweeps/navigator_env1.yaml, models/).
+# The ablation of results/navigator/ on DDPG (docs/navigator.md): relabelling alone, checkpoint
+# choice alone, whole-tank targets from the fixed start, the navigator with relabelling, and the
+# navigator with half its starts and targets along the walls (env 1, and env 2 on the env-2
+# navigator's budget), each run's checkpoint chosen on the validation pairs; the navigator
+# itself and the headline preset are the other arms (configs/sweeps/navigator_env*.yaml, models/).
 # Run it: scripts/workflow.sh configs/sweeps/navigator_ablation.yaml OUT (docs/cluster.md).
 seeds: 4
 tests: [air_water, water_air]
@@ -17,3 +18,4 @@ experiments:
   - {name: abl_ddpg_env1_wide, experiment: navigator/ablations/ddpg_env1_wide.yaml, method: ddpg, env: 1, runtime: 240, cost: 20}
   - {name: abl_ddpg_env1_her_tank, experiment: navigator/ablations/ddpg_env1_her_tank.yaml, method: ddpg, env: 1, runtime: 240, cost: 20}
   - {name: abl_ddpg_env1_edge, experiment: navigator/ablations/ddpg_env1_edge.yaml, method: ddpg, env: 1, runtime: 240, cost: 20}
+  - {name: abl_ddpg_env2_edge, experiment: navigator/ablations/ddpg_env2_edge.yaml, method: ddpg, env: 2, runtime: 480, cost: 30}
