@@ -17,6 +17,7 @@
 #include "env/nav_env.hpp"
 #include "experiment/commands.hpp"
 #include "experiment/policy/policy_file.hpp"
+#include "experiment/report/report.hpp"
 #include "experiment/train/checkpoint.hpp"
 #include "experiment/train/train.hpp"
 #include "io/h5_output.hpp"
@@ -238,34 +239,32 @@ std::string run_policy(const std::uint8_t* data, std::size_t size) {
 }
 
 std::string run_h5(const std::uint8_t* data, std::size_t size) {
-  // A real eval file beside the input, so that the report reaches the training files.
-  static const fs::path good = [] {
-    const fs::path p = scratch() / "good.h5";
-    EvalCommand cmd;
-    cmd.trials = 1;
-    cmd.out = p.string();
-    cmd.record_trajectories = false;
-    std::ostringstream log;
-    const std::atomic<bool> stop{false};
-    run_eval_command(LoadedConfig{resolve_config("default").cfg, "<default>"}, cmd, stop, log);
-    return p;
-  }();
-  // The run folder is made once: the report reads only eval/*.h5 and train/*/train.h5, and
-  // rewrites its outputs, so a.h5 and the outputs of the previous input change nothing.
+  // The input alone in the run's eval/: a real eval file beside it made the report parse that
+  // file's stored config three times per execution, 60 % of the CPU. Its training file is then
+  // read twice: as the report reads it when the input is a readable eval, and directly.
   static const fs::path run = [] {
     const fs::path r = scratch() / "run";
     fs::create_directories(r / "eval");
-    fs::copy_file(good, r / "eval" / "a.h5", fs::copy_options::overwrite_existing);
     return r;
   }();
   write_bytes(run / "eval" / "e.h5", data, size);
-  write_bytes(run / "train" / "r" / "train.h5", data, size);
+  const fs::path train = run / "train" / "r" / "train.h5";
+  write_bytes(train, data, size);
+  // The report prints a training file it cannot read as unreadable, whatever the exception.
+  bool train_read = true;
+  try {
+    read_train_summary(train);
+  } catch (const std::exception&) {
+    train_read = false;
+  }
   std::ostringstream out;
-  return refusal([&] {
+  const std::string report = refusal([&] {
     ReportCommand cmd;
     cmd.run_dir = run.string();
     run_report_command(cmd, out);
   });
+  // Accepted where one of the two reads it: a training file is no eval file.
+  return train_read ? "" : report;
 }
 
 }  // namespace huauv::fuzz

@@ -37,8 +37,9 @@ std::string run_checkpoint(const std::uint8_t* data, std::size_t size);
 // embedded config resolves as `eval --policy` resolves it.
 std::string run_policy(const std::uint8_t* data, std::size_t size);
 
-// HDF5: the bytes of one file, which `huauv report` reads twice: as the eval file RUN/eval/e.h5
-// (beside a real one, a.h5) and as the training file RUN/train/r/train.h5.
+// HDF5: the bytes of one file, read as the eval file RUN/eval/e.h5 (alone) and as the training
+// file RUN/train/r/train.h5: by `huauv report RUN` and by the report's training-file reader.
+// Returns the report's refusal where neither reads it.
 std::string run_h5(const std::uint8_t* data, std::size_t size);
 
 // The --set arguments of the tiny agents the checkpoint harness builds (and

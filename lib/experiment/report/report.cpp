@@ -62,15 +62,10 @@ std::string provenance(const fs::path& dir, const EvalFiles& evals) {
     std::sort(runs.begin(), runs.end());
     for (const auto& rd : runs) {
       try {
-        io::H5Reader r((rd / "train.h5").string());
-        const auto ep = r.read_i64("/episodes/episode");
-        const auto steps = r.read_i64("/episodes/env_steps");
-        const auto upd = r.read_i64("/episodes/updates");
-        const auto wall = r.read_f64("/episodes/wall_time");
-        prov << "| " << rd.filename().string() << " | " << r.get_attr_string("/", "method") << " | "
-             << r.get_attr_string("/", "scenario") << " | " << ep.size() << " | " << (steps.empty() ? 0 : steps.back())
-             << " | " << (upd.empty() ? 0 : upd.back()) << " | " << fmt("%.0f", wall.empty() ? 0.0 : wall.back()) << " | "
-             << r.get_attr_int("/", "complete") << " | " << r.get_attr_string("/", "git_commit") << " |\n";
+        const TrainRunSummary t = read_train_summary(rd / "train.h5");
+        prov << "| " << rd.filename().string() << " | " << t.method << " | " << t.scenario << " | " << t.episodes << " | "
+             << t.env_steps << " | " << t.updates << " | " << fmt("%.0f", t.wall_time) << " | " << t.complete << " | "
+             << t.git_commit << " |\n";
       } catch (const std::exception& e) {
         prov << "| " << rd.filename().string() << " | unreadable: " << e.what() << " |||||||| \n";
       }

@@ -66,6 +66,18 @@ void check_duplicate_seeds(const EvalFiles& e);
 // "key=value ...", keys by their last component where that is unambiguous. Exposed for tests.
 std::vector<std::string> variant_labels(const std::vector<std::string>& config_yamls);
 
+// The provenance row of one training run: RUN_DIR/train/NAME/train.h5's attributes and the last
+// of its per-episode counters. Throws where the file cannot be read (the report then prints the
+// run as unreadable).
+struct TrainRunSummary {
+  std::string method, scenario, git_commit;
+  std::size_t episodes = 0;
+  long long env_steps = 0, updates = 0;
+  double wall_time = 0;  // s
+  long long complete = 0;
+};
+TrainRunSummary read_train_summary(const std::filesystem::path& train_h5);
+
 // Measured causes for rows whose paper value lies outside our interval (--causes FILE):
 // (env column, test, method label) -> Markdown text.
 using Causes = std::map<std::tuple<std::string, std::string, std::string>, std::string>;

@@ -242,6 +242,23 @@ std::vector<std::string> variant_labels(const std::vector<std::string>& config_y
   return labels;
 }
 
+TrainRunSummary read_train_summary(const fs::path& train_h5) {
+  io::H5Reader r(train_h5.string());
+  TrainRunSummary t;
+  t.episodes = r.read_i64("/episodes/episode").size();
+  const auto steps = r.read_i64("/episodes/env_steps");
+  const auto upd = r.read_i64("/episodes/updates");
+  const auto wall = r.read_f64("/episodes/wall_time");
+  t.env_steps = steps.empty() ? 0 : steps.back();
+  t.updates = upd.empty() ? 0 : upd.back();
+  t.wall_time = wall.empty() ? 0.0 : wall.back();
+  t.method = r.get_attr_string("/", "method");
+  t.scenario = r.get_attr_string("/", "scenario");
+  t.complete = r.get_attr_int("/", "complete");
+  t.git_commit = r.get_attr_string("/", "git_commit");
+  return t;
+}
+
 EvalFiles read_eval_files(const fs::path& eval_dir) {
   EvalFiles out;
   auto& files = out.files;
