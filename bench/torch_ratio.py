@@ -184,7 +184,9 @@ def main():
 
     def torch_update():
         if bf16:
-            with torch.autocast("cpu", dtype=torch.bfloat16):
+            # Without the cast cache: the actor's BF16 weights cast under the target's no_grad
+            # would be reused, gradient-free, by the actor's own step (its loss then has no grad).
+            with torch.autocast("cpu", dtype=torch.bfloat16, cache_enabled=False):
                 net.update()
         else:
             net.update()
