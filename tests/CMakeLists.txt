@@ -4,6 +4,14 @@ include(GoogleTest)
 # (sim, control, env, rl, io, config), so a module's tests build without the rest; any other
 # test_*.cpp links the whole stack and may run the huauv binary.
 set(modules common config sim control env rl io)
+# The bits that the golden hashes, the checkpoint fixtures and the plain-loop references pin are
+# those of the default build: GCC, Release (-O3), -march=native, no sanitizers. In other builds
+# (the sanitizer suite, clang) those comparisons are skipped, and say so; the rest still runs.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release" AND HUAUV_NATIVE AND NOT HUAUV_SANITIZE)
+  set(HUAUV_REFERENCE_BUILD 1)
+else()
+  set(HUAUV_REFERENCE_BUILD 0)
+endif()
 file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${test_srcs})
   get_filename_component(name ${src} NAME_WE)
@@ -11,7 +19,7 @@ foreach(src ${test_srcs})
   set(mod ${CMAKE_MATCH_1})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE HUAUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE HUAUV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HUAUV_REFERENCE_BUILD=${HUAUV_REFERENCE_BUILD})
   if(mod IN_LIST modules)
     target_link_libraries(${name} PRIVATE huauv_${mod} GTest::gtest GTest::gtest_main)
   else()
@@ -81,6 +89,9 @@ set_tests_properties(config_layout_equivalence PROPERTIES TIMEOUT 60)
 add_test(NAME golden_bit_identity
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/regress.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/golden)
 set_tests_properties(golden_bit_identity PROPERTIES TIMEOUT 300 COST 400)
+if(NOT HUAUV_REFERENCE_BUILD)
+  set_tests_properties(golden_bit_identity PROPERTIES DISABLED TRUE)  # its hashes are the default build's
+endif()
 
 # huauv's HDF5 files damaged at seeded random bytes (metadata, attribute values, chunks) and cut
 # short: every reader (report, view, h5py, the scripts' readers and reuse checks) gives the

@@ -130,9 +130,12 @@ TEST_P(CheckpointCompat, OldCheckpointLoadsAndActsBitIdentically) {
   ASSERT_GT(old_blob.size(), 1000u);
   ASSERT_EQ(old_trace.size(), 20u * (kAct + 3) + 3u * kAct);
 
+  // The fixtures' numbers are the default build's (tests/CMakeLists.txt); other builds check the
+  // format only: the old file loads and saves back to its bytes.
+  constexpr bool kSameBits = HUAUV_REFERENCE_BUILD;
   // The same agent saved today: byte for byte the old file.
   auto a = fixture_agent(m);
-  EXPECT_EQ(blob_of(*a), old_blob);
+  if (kSameBits) EXPECT_EQ(blob_of(*a), old_blob);
 
   // The old file loaded today (into an agent of another seed: all state from the file) saves
   // back to the same bytes and continues exactly as the old binary did.
@@ -141,7 +144,8 @@ TEST_P(CheckpointCompat, OldCheckpointLoadsAndActsBitIdentically) {
   b->load(r);
   EXPECT_TRUE(r.at_end());
   EXPECT_EQ(blob_of(*b), old_blob);
-  EXPECT_EQ(continuation(*b), old_trace);
+  if (kSameBits) EXPECT_EQ(continuation(*b), old_trace);
+  else (void)continuation(*b);  // acts and learns on the loaded state (checked for bits in the default build)
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, CheckpointCompat, ::testing::Values(Method::ddpg, Method::sac, Method::td3),

@@ -191,8 +191,10 @@ struct Pools {
 // takes it into one FMA (its default -ffp-contract=fast; for Eigen's a * x + b * y the product
 // b * y, the one it evaluates first), and Eigen 3.4 takes the square root of a 16-float packet
 // as rsqrt14 and one Newton step (EIGEN_FAST_MATH), of a head or tail element as std::sqrt.
-// In other builds the threads are checked against the library's one-thread pass instead.
-#if defined(__AVX512F__) && defined(__FMA__) && defined(__GNUC__) && !defined(__clang__) && EIGEN_FAST_MATH
+// In other builds (HUAUV_REFERENCE_BUILD 0: another optimisation level, the sanitizers, clang)
+// the threads are checked against the library's one-thread pass instead.
+#if defined(__AVX512F__) && defined(__FMA__) && defined(__GNUC__) && !defined(__clang__) && EIGEN_FAST_MATH && \
+    HUAUV_REFERENCE_BUILD
 constexpr bool kPlainRefs = true;
 // Eigen's psqrt<Packet16f>, one lane (0 below FLT_MIN, as Eigen flushes).
 float packet_sqrt(float x) {
