@@ -159,11 +159,20 @@ namespace {
 Plist group_create_plist() {
   Plist gcpl(H5Pcreate(H5P_GROUP_CREATE));
   if (!gcpl.ok() ||
-      H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0)
+      H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0 ||
+      set_compact_storage(gcpl.get()) < 0)
     fail("cannot create group property list");
   return gcpl;
 }
 }  // namespace
+
+herr_t set_compact_storage(hid_t plist) {
+  // Links and attributes past 8 go to "dense" storage, a fractal heap whose blocks carry no
+  // checksum: one damaged byte there made libhdf5 free a wild pointer while listing the group
+  // (h5py, tests/h5_corruption_check.py). Kept in the object header, they are checksummed.
+  if (H5Pset_link_phase_change(plist, kCompactMax, kCompactMax - 1) < 0) return -1;
+  return H5Pset_attr_phase_change(plist, kCompactMax, kCompactMax - 1);
+}
 
 void create_groups(hid_t fid, const std::string& path, const std::string& file) {
   std::string p = norm_path(path);
