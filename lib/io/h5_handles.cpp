@@ -158,15 +158,13 @@ bool path_exists(hid_t fid, const std::string& p) {
 namespace {
 Plist group_create_plist() {
   Plist gcpl(H5Pcreate(H5P_GROUP_CREATE));
-  if (!gcpl.ok() ||
-      H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0 ||
-      set_compact_storage(gcpl.get()) < 0)
-    fail("cannot create group property list");
+  if (!gcpl.ok() || set_group_layout(gcpl.get()) < 0) fail("cannot create group property list");
   return gcpl;
 }
 }  // namespace
 
-herr_t set_compact_storage(hid_t plist) {
+herr_t set_group_layout(hid_t plist) {
+  if (H5Pset_link_creation_order(plist, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0) return -1;
   // Links and attributes past 8 go to "dense" storage, a fractal heap whose blocks carry no
   // checksum: one damaged byte there made libhdf5 free a wild pointer while listing the group
   // (h5py, tests/h5_corruption_check.py). Kept in the object header, they are checksummed.

@@ -117,10 +117,11 @@ bool path_exists(hid_t fid, const std::string& p);
 // Creates the group and missing parents (all with link creation order tracked, so h5py lists
 // columns and tables in the order they were defined).
 void create_groups(hid_t fid, const std::string& path, const std::string& file);
-// Keeps a group's links and attributes (up to kCompactMax each) in its object header, which is
-// checksummed, instead of an unchecksummed fractal heap. On a group or file creation plist.
+// Every group's layout, the root's included (a group or file creation plist): links in creation
+// order, and links and attributes (up to kCompactMax each) in the object header, which is
+// checksummed, instead of an unchecksummed fractal heap.
 constexpr unsigned kCompactMax = 1024;
-herr_t set_compact_storage(hid_t plist);
+herr_t set_group_layout(hid_t plist);
 Obj open_object(hid_t fid, const std::string& file, const std::string& path, bool create);
 bool valid_name(const std::string& n);  // a dataset name: no '/', not "." or ".."
 // Names of the child objects of `group` of type `want`, in creation order where tracked.

@@ -84,10 +84,7 @@ H5Output H5Output::create(const std::string& final_path) {
   if (fs::is_directory(final_path, ec))
     throw IoError("cannot create " + f.path + ": the final path " + final_path + " is a directory");
   Plist fcpl(H5Pcreate(H5P_FILE_CREATE));
-  if (!fcpl.ok() ||
-      H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED) < 0 ||
-      set_compact_storage(fcpl.get()) < 0)
-    fail("cannot create file creation property list");
+  if (!fcpl.ok() || set_group_layout(fcpl.get()) < 0) fail("cannot create file creation property list");
   Plist fapl = file_access_plist(f);
   if (H5Pset_libver_bounds(fapl.get(), kFormatLowBound, H5F_LIBVER_V110) < 0)
     fail("cannot set the file format of " + f.path);
