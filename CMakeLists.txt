@@ -34,11 +34,16 @@ if(HUAUV_SANITIZE)
   add_compile_options(-fsanitize=${HUAUV_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${HUAUV_SANITIZE})
   # python3 loads the ASan-built module only with GCC's runtime preloaded; its own allocations
-  # are no leaks of ours. The tests that import the module run with this environment.
+  # are no leaks of ours. libstdc++ is preloaded too: python3 does not link it, so ASan's
+  # __cxa_throw interceptor found no real one at start-up and the module's first C++ exception
+  # ended the process ("CHECK failed: asan_interceptors.cpp:320", exit 1, hidden by pytest).
+  # The tests that import the module run with this environment.
   if(HUAUV_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    set(HUAUV_PYTHON_SANITIZER_ENV "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6 OUTPUT_VARIABLE cxx_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(HUAUV_PYTHON_SANITIZER_ENV "LD_PRELOAD=${asan_runtime}:${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
 endif()
 

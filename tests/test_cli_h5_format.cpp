@@ -65,7 +65,7 @@ TEST(CliH5Format, FormatOneFileReportsAsTheSameRunNow) {
   const fs::path now = run_dir_with(b);
   ASSERT_EQ(run_huauv("eval default --trials 3 --seed 0 --no-trajectories --out " + now.string()).rc, 0);
   EXPECT_EQ(huauv::io::H5Reader((a / "eval" / "lee_s0.h5").string()).get_attr_int("/", "io_format_version"), 1);
-  EXPECT_EQ(huauv::io::H5Reader(now.string()).get_attr_int("/", "io_format_version"), 2);
+  EXPECT_EQ(huauv::io::H5Reader(now.string()).get_attr_int("/", "io_format_version"), 3);
   for (const fs::path& d : {a, b}) {
     const auto r = run_huauv("report " + d.string() + " --out " + (d / "rep").string());
     ASSERT_EQ(r.rc, 0) << r.out;

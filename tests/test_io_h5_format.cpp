@@ -1,4 +1,4 @@
-// lib/io HDF5 file format 2: h5py reads it; checksums make a damaged file a BadFileError
+// lib/io HDF5 file format 3: h5py reads it; checksums make a damaged file a BadFileError
 // naming the file and the object; files of format 1 (older binaries) are still read.
 #include <functional>
 #include <utility>
@@ -48,10 +48,10 @@ TEST_F(H5Test, H5pyReadsFile) {
 
 namespace {
 
-// A format-2 file: table /t of two f64 columns over three chunks (rows 2 x 4096 + 100), value
+// A file as huauv writes it now: table /t of two f64 columns over three chunks (rows 2 x 4096 + 100), value
 // r + 0.5 and -r in row r, and the root attributes name and count.
 constexpr std::int64_t kRows = 2 * 4096 + 100;
-void write_format2(const std::string& path) {
+void write_table_file(const std::string& path) {
   H5Output out = H5Output::create(path);
   Table& t = out.table("/t", {{"a", DType::f64}, {"b", DType::f64}});
   for (std::int64_t r = 0; r < kRows; ++r) {
@@ -102,16 +102,20 @@ std::string bad_file_error(const std::function<void()>& f) {
 
 }  // namespace
 
-// What format 2 is made of: the 1.8 superblock and object headers (checksummed), Fletcher32
+// What format 3 is made of: the 1.8 superblock and object headers (checksummed), 1.10's chunk
+// index for one growing dimension (an extensible array, checksummed; not the v1 B-tree), Fletcher32
 // after shuffle and deflate on every column, fixed-length string attributes.
-TEST_F(H5Test, FormatTwoCarriesChecksums) {
-  const std::string path = file("f2.h5");
-  write_format2(path);
+TEST_F(H5Test, FormatThreeCarriesChecksums) {
+  const std::string path = file("f3.h5");
+  write_table_file(path);
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   H5F_info2_t info;
   ASSERT_GE(H5Fget_info2(f, &info), 0);
-  EXPECT_EQ(info.super.version, 2u);  // the 1.8 format (0: 1.0, no checksums)
+  EXPECT_EQ(info.super.version, 2u);  // the 1.8 format (0: 1.0, no checksums; 3: 1.10's)
   hid_t d = H5Dopen2(f, "/t/a", H5P_DEFAULT);
+  H5D_chunk_index_t index;
+  ASSERT_GE(H5Dget_chunk_index_type(d, &index), 0);
+  EXPECT_EQ(index, H5D_CHUNK_IDX_EARRAY);
   hid_t dcpl = H5Dget_create_plist(d);
   ASSERT_EQ(H5Pget_nfilters(dcpl), 3);
   const auto filter = [&](unsigned i) {
@@ -132,7 +136,7 @@ TEST_F(H5Test, FormatTwoCarriesChecksums) {
   H5Dclose(d);
   H5Fclose(f);
   H5Reader rd(path);
-  EXPECT_EQ(rd.get_attr_int("/", "io_format_version"), 2);
+  EXPECT_EQ(rd.get_attr_int("/", "io_format_version"), 3);
   EXPECT_EQ(rd.get_attr_string("/", "name"), std::string(300, 'x'));
 }
 
@@ -161,7 +165,7 @@ TEST_F(H5Test, StringAttributesRoundTrip) {
 // column, never other numbers; the other column reads exactly.
 TEST_F(H5Test, DamagedChunkIsRefused) {
   const std::string path = file("d.h5");
-  write_format2(path);
+  write_table_file(path);
   const auto [at, size] = chunk_at(path, "/t/a", 1);
   ASSERT_GT(size, 8u);
   flip(path, at + size / 2);
@@ -174,11 +178,42 @@ TEST_F(H5Test, DamagedChunkIsRefused) {
   for (std::int64_t r = 0; r < kRows; ++r) ASSERT_EQ(b[r], -static_cast<double>(r)) << r;
   // The damage in the checksum itself (the chunk's last 4 bytes) is found as well.
   const std::string p2 = file("d2.h5");
-  write_format2(p2);
+  write_table_file(p2);
   const auto [at2, size2] = chunk_at(p2, "/t/b", 0);
   flip(p2, at2 + size2 - 1);
   H5Reader rd2(p2);
   EXPECT_NE(bad_file_error([&] { rd2.read_f64("/t/b"); }).find(p2 + ":/t/b"), std::string::npos);
+}
+
+// A bit flipped in a chunk index, in chunk 0's filter mask of /t/a: the chunk itself is intact,
+// so Fletcher32 passes, and the index block's own checksum refuses it. (Format 2's v1 B-tree
+// had none: one damaged byte of a chunk's coordinates read the column as zeros, without an
+// error; h5_corruption_check.py --seed 3.) The index block ("EAIB", HDF5's H5EAiblock.c) holds,
+// after signature, version, client and header address (14 bytes), each chunk's address (8),
+// stored size (3 bytes for a 32 KiB chunk: 1 + (log2(32768) + 8) / 8, H5Dearray.c) and mask (4).
+TEST_F(H5Test, DamagedChunkIndexIsRefused) {
+  const std::string path = file("i.h5");
+  write_table_file(path);
+  const auto [addr, size] = chunk_at(path, "/t/a", 0);
+  std::string raw = slurp(path);
+  const auto le = [](std::uint64_t v, int n) {
+    std::string s;
+    for (int i = 0; i < n; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+    return s;
+  };
+  std::uint64_t block = std::string::npos;
+  for (auto at = raw.find("EAIB"); at != std::string::npos; at = raw.find("EAIB", at + 1))
+    if (raw.compare(at + 14, 8, le(addr, 8)) == 0) block = at;
+  ASSERT_NE(block, std::string::npos) << "no extensible-array index block points at chunk 0";
+  ASSERT_EQ(raw.substr(block + 22, 3), le(size, 3));
+  ASSERT_EQ(raw.substr(block + 25, 4), std::string(4, '\0'));  // no filter skipped
+  std::fstream(path, std::ios::in | std::ios::out | std::ios::binary).seekp(static_cast<std::streamoff>(block + 25)).put('\x01');
+  H5Reader rd(path);
+  const std::string e = bad_file_error([&] { rd.read_f64("/t/a"); });
+  EXPECT_NE(e.find(path + ":/t/a"), std::string::npos) << e;
+  const auto b = rd.read_f64("/t/b");
+  ASSERT_EQ(b.size(), static_cast<size_t>(kRows));
+  for (std::int64_t r = 0; r < kRows; ++r) ASSERT_EQ(b[r], -static_cast<double>(r)) << r;
 }
 
 // A byte flipped in the root object header (its attributes live there) or in the superblock,
@@ -186,7 +221,7 @@ TEST_F(H5Test, DamagedChunkIsRefused) {
 TEST_F(H5Test, DamagedHeaderAndTruncatedFileAreRefused) {
   ::testing::internal::CaptureStderr();
   const std::string path = file("h.h5");
-  write_format2(path);
+  write_table_file(path);
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   H5O_info_t oi;
   ASSERT_GE(H5Oget_info2(f, &oi, H5O_INFO_BASIC), 0);

@@ -49,7 +49,7 @@ TEST_F(H5Test, RoundTripAllTypesAndAttributes) {
 
   H5Reader rd(path);
   EXPECT_EQ(rd.get_attr_int("/", "complete"), 1);
-  EXPECT_EQ(rd.get_attr_int("/", "io_format_version"), 2);
+  EXPECT_EQ(rd.get_attr_int("/", "io_format_version"), 3);
   EXPECT_EQ(rd.get_attr_string("/", "name"), "héllo wörld ✓");
   EXPECT_EQ(rd.get_attr_int("/", "cstr"), 5);
   EXPECT_EQ(rd.get_attr_int("/", "seed"), -42);

@@ -55,14 +55,18 @@ auto reading(F&& f) -> decltype(f()) {
 
 // ---- file format ---------------------------------------------------------------------------
 
-// Format 2 (new files): superblock and object headers of the HDF5 1.8 format, which carry
-// checksums; Fletcher32 on every chunk; fixed-length string attributes, so no global heap
-// (whose damage crashes HDF5 1.10). Format 1 (older binaries): the 1.0 format without checksums,
-// variable-length strings. Both are read.
-constexpr std::int64_t kFormatVersion = 2;
-// Not 1.10: its superblock marks a file open for writing, and a killed writer's file then no
-// longer opens (HDF5: "file is already open for write"), neither to inspect nor to resume.
+// Format 3 (new files): superblock and object headers of the HDF5 1.8 format, which carry
+// checksums; the chunk indexes of the 1.10 format (extensible and fixed arrays, checksummed);
+// Fletcher32 on every chunk; fixed-length string attributes, so no global heap (whose damage
+// crashes HDF5 1.10). Format 2 had the 1.8 format's chunk index, a v1 B-tree without checksums:
+// one damaged byte of a chunk's coordinates there read the column as zeros. Format 1 (older
+// binaries): the 1.0 format without checksums, variable-length strings. All are read.
+constexpr std::int64_t kFormatVersion = 3;
+// The superblock: not 1.10's, which marks a file open for writing, so that a killed writer's file
+// no longer opens (HDF5: "file is already open for write"), neither to inspect nor to resume.
 constexpr H5F_libver_t kFormatLowBound = H5F_LIBVER_V18;
+// The objects, once the file exists: 1.10's, for the chunk indexes (the superblock stays 1.8's).
+constexpr H5F_libver_t kObjectLowBound = H5F_LIBVER_V110;
 
 // ---- handles -------------------------------------------------------------------------------
 

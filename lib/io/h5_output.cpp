@@ -95,6 +95,8 @@ H5Output H5Output::create(const std::string& final_path) {
     fs::remove(f.path, ignore);  // HDF5 may have created it before failing
     throw IoError("cannot create " + f.path + (d.empty() ? "" : " (HDF5: " + d + ")"));
   }
+  if (H5Fset_libver_bounds(f.fid, kObjectLowBound, H5F_LIBVER_V110) < 0)
+    fail("cannot set the object format of " + f.path);
   out.set_attr_int("/", "complete", 0);
   out.set_attr_int("/", "io_format_version", kFormatVersion);
   f.h5flush();
@@ -113,10 +115,11 @@ H5Output H5Output::open_append(const std::string& path) {
   Plist fapl = file_access_plist(f);
   f.fid = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
   if (f.fid < 0) fail("cannot open " + path + " for append");
-  // A format-2 file gets its objects in format 2; an older file keeps its format.
+  // A file of format 2 or 3 gets its new objects as format 3 writes them (its existing columns
+  // keep their chunk index); a format-1 file keeps its format.
   H5F_info2_t info;
   if (H5Fget_info2(f.fid, &info) < 0) fail("cannot read the superblock of " + path);
-  if (info.super.version >= 2 && H5Fset_libver_bounds(f.fid, kFormatLowBound, H5F_LIBVER_V110) < 0)
+  if (info.super.version >= 2 && H5Fset_libver_bounds(f.fid, kObjectLowBound, H5F_LIBVER_V110) < 0)
     fail("cannot set the file format of " + path);
   out.set_attr_int("/", "complete", 0);
   f.h5flush();

@@ -209,9 +209,10 @@ struct Matrix {
 };
 
 // Read-only access to a file written by this module (or any HDF5 file with numeric datasets).
-// Every failure is a BadFileError naming the file and the object. Files of format 2 carry
-// checksums on their metadata and on every chunk (Fletcher32), so a damaged byte fails the
-// read instead of returning wrong numbers; older files are read as they are.
+// Every failure is a BadFileError naming the file and the object. Files of format 3 carry
+// checksums on all their metadata, chunk indexes included, and on every chunk (Fletcher32), so a
+// damaged byte fails the read instead of returning wrong numbers (format 2: all but the chunk
+// indexes); older files are read as they are.
 class H5Reader {
  public:
   explicit H5Reader(const std::string& path);

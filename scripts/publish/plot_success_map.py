@@ -53,7 +53,7 @@ def read_object(_, o):
 
 def intact(f):
     """Every attribute and dataset of an open file reads (else OSError): damaged bytes fail a
-    checksum (files of io_format_version 2), so a damaged file is made again rather than reused."""
+    checksum (files of io_format_version 2 and later), so a damaged file is made again rather than reused."""
     read_object("/", f)
     f.visititems(read_object)
     return True

@@ -7,7 +7,10 @@ import pytest
 
 ROOT = os.environ.get("HUAUV_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BUILD = os.path.join(ROOT, "build")
-sys.path.insert(0, os.path.join(BUILD, "python"))  # after PYTHONPATH, for a bare `pytest tests/python`
+# A bare `pytest tests/python` imports build/'s module. CTest sets PYTHONPATH to its own build's,
+# which must win: inserted first, build/ had every other build (the ASan one) test build/'s module.
+if not os.environ.get("PYTHONPATH"):
+    sys.path.insert(0, os.path.join(BUILD, "python"))
 
 
 def config(name):

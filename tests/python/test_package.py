@@ -5,6 +5,7 @@ import re
 import subprocess
 
 import numpy as np
+import pytest
 
 import huauv
 
@@ -16,6 +17,14 @@ def test_version_is_the_binarys():
     assert huauv.version.startswith(huauv.__version__ + " (commit ")
     out = subprocess.run([os.environ["HUAUV_BIN"], "--version"], capture_output=True, text=True).stdout
     assert out.strip() == "huauv " + huauv.version
+
+
+def test_the_module_is_the_builds_under_test():
+    # CTest's PYTHONPATH names the build being tested; another build's module must not shadow it.
+    first = os.environ.get("PYTHONPATH", "").split(os.pathsep)[0]
+    if not first:
+        pytest.skip("no PYTHONPATH: a bare pytest run imports build/'s module")
+    assert os.path.realpath(huauv.__file__).startswith(os.path.realpath(first) + os.sep), huauv.__file__
 
 
 def test_plain_import_gives_rl():
