@@ -4,9 +4,12 @@
 #   scripts/fuzz.sh [SECONDS] [HARNESS ...]      HARNESS: config checkpoint policy h5 (default all)
 #   FUZZ_RUNS=1000000 scripts/fuzz.sh 3600 config   at most that many executions (and SECONDS,
 #                                                  unless 0)
+#   FUZZ_TIMEOUT=600 ...                            an input's time limit in seconds (default 10):
+#                     libFuzzer times it on the wall clock, so a campaign that may be paused
+#                     (SIGSTOP, for a benchmark) needs a longer one, or it reports a false hang
 # Each starts from its seeds (fuzz/corpus/HARNESS/) and past finds (tests/data/fuzz/HARNESS/);
 # what it learns stays in build-fuzz/corpus/HARNESS/. A crash, a sanitizer report, a broken
-# invariant or an input slower than 10 s is saved under build-fuzz/artifacts/HARNESS/ and makes
+# invariant or an input slower than 10 s (FUZZ_TIMEOUT) is saved under build-fuzz/artifacts/HARNESS/ and makes
 # the script exit 1 (reproduce: build-fuzz/fuzz/fuzz_HARNESS FILE). Without clang and libFuzzer
 # (scripts/install_deps.sh installs them) it says so and exits 0.
 set -euo pipefail
@@ -22,6 +25,9 @@ done
 if [ -n "${FUZZ_RUNS:-}" ]; then
   case "$FUZZ_RUNS" in *[!0-9]*) echo "fuzz.sh: FUZZ_RUNS must be a whole number, got '$FUZZ_RUNS'" >&2; exit 2;; esac
 fi
+[ "$SECONDS_EACH" -eq 0 ] && [ -z "${FUZZ_RUNS:-}" ] && { echo "fuzz.sh: SECONDS 0 needs FUZZ_RUNS" >&2; exit 2; }
+FUZZ_TIMEOUT="${FUZZ_TIMEOUT:-10}"
+case "$FUZZ_TIMEOUT" in ''|0|*[!0-9]*) echo "fuzz.sh: FUZZ_TIMEOUT must be a whole number of seconds > 0, got '$FUZZ_TIMEOUT'" >&2; exit 2;; esac
 
 CXX_FUZZ="${CXX_FUZZ:-clang++}"
 CC_FUZZ="${CC_FUZZ:-clang}"
@@ -53,12 +59,11 @@ for h in "${HARNESSES[@]}"; do
   limit=()
   [ "$SECONDS_EACH" -gt 0 ] && limit+=(-max_total_time="$SECONDS_EACH")
   [ -n "${FUZZ_RUNS:-}" ] && limit+=(-runs="$FUZZ_RUNS")
-  [ ${#limit[@]} -eq 0 ] && { echo "fuzz.sh: SECONDS 0 needs FUZZ_RUNS" >&2; exit 2; }
   dict=()
   [ -f "fuzz/$h.dict" ] && dict=(-dict="fuzz/$h.dict")
   echo "fuzz.sh: $h: ${limit[*]} (log $log)"
   rc=0
-  "build-fuzz/fuzz/fuzz_$h" "${limit[@]}" "${dict[@]}" -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
+  "build-fuzz/fuzz/fuzz_$h" "${limit[@]}" "${dict[@]}" -timeout="$FUZZ_TIMEOUT" -rss_limit_mb=4096 -max_len=65536 \
     -print_final_stats=1 -close_fd_mask=1 -artifact_prefix="$art" "${dirs[@]}" >"$log" 2>&1 || rc=$?
   stats="$(grep -E '^#[0-9]+' "$log" | tail -1 | sed -E 's/^#([0-9]+)[[:space:]]+[A-Z]+[[:space:]]+/\1 execs, /' || true)"
   # A crashed harness leaves its scratch folder (fuzz/harness.cpp): remove those of dead

@@ -100,6 +100,10 @@ add_test(NAME h5_corruption
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/h5_corruption_check.py $<TARGET_FILE:huauv> ${CMAKE_BINARY_DIR}/h5_corruption)
 set_tests_properties(h5_corruption PROPERTIES TIMEOUT 600 COST 200)
 
+# scripts/fuzz.sh refuses bad arguments and settings (exit 2) before it builds anything.
+add_test(NAME fuzz_sh_args COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_sh_args.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(fuzz_sh_args PROPERTIES TIMEOUT 60)
+
 # lib/common/fewseed_stats against scipy.stats: a helper prints the C++ answers as JSON and
 # tests/fewseed_stats_check.py compares them; scripts/publish/plot_seeds.py on a small generated CSV.
 add_executable(fewseed_stats_dump fewseed_stats_dump.cpp)
