@@ -7,10 +7,12 @@ import pytest
 
 ROOT = os.environ.get("HUAUV_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 BUILD = os.path.join(ROOT, "build")
-# A bare `pytest tests/python` imports build/'s module. CTest sets PYTHONPATH to its own build's,
-# which must win: inserted first, build/ had every other build (the ASan one) test build/'s module.
-if not os.environ.get("PYTHONPATH"):
-    sys.path.insert(0, os.path.join(BUILD, "python"))
+# build/'s module for a bare `pytest tests/python`, after the PYTHONPATH entries: CTest sets
+# PYTHONPATH to its own build's, which must win (inserted first, build/ had every other build,
+# the ASan one, test build/'s module).
+_env = {os.path.realpath(p) for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p}
+sys.path.insert(max((i + 1 for i, p in enumerate(sys.path) if os.path.realpath(p or ".") in _env), default=0),
+                os.path.join(BUILD, "python"))
 
 
 def config(name):
