@@ -79,12 +79,12 @@ std::pair<haddr_t, hsize_t> chunk_at(const std::string& path, const std::string&
   return {addr, size};
 }
 
-void flip(const std::string& path, std::uint64_t at) {
+void flip(const std::string& path, std::uint64_t at, unsigned bits = 0x5a) {
   std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
   f.seekg(static_cast<std::streamoff>(at));
   char c = 0;
   f.read(&c, 1);
-  c = static_cast<char>(c ^ 0x5a);
+  c = static_cast<char>(c ^ bits);
   f.seekp(static_cast<std::streamoff>(at));
   f.write(&c, 1);
 }
@@ -207,7 +207,7 @@ TEST_F(H5Test, DamagedChunkIndexIsRefused) {
   ASSERT_NE(block, std::string::npos) << "no extensible-array index block points at chunk 0";
   ASSERT_EQ(raw.substr(block + 22, 3), le(size, 3));
   ASSERT_EQ(raw.substr(block + 25, 4), std::string(4, '\0'));  // no filter skipped
-  std::fstream(path, std::ios::in | std::ios::out | std::ios::binary).seekp(static_cast<std::streamoff>(block + 25)).put('\x01');
+  flip(path, block + 25, 0x01);
   H5Reader rd(path);
   const std::string e = bad_file_error([&] { rd.read_f64("/t/a"); });
   EXPECT_NE(e.find(path + ":/t/a"), std::string::npos) << e;

@@ -69,6 +69,14 @@ void detail::FileState::close_file() {
   check_io();  // the last writes, made while closing
 }
 
+namespace {
+// New objects of an open file in format 3's form (the chunk indexes of kObjectLowBound).
+void use_object_format(hid_t fid, const std::string& path) {
+  if (H5Fset_libver_bounds(fid, kObjectLowBound, H5F_LIBVER_V110) < 0)
+    fail("cannot set the object format of " + path);
+}
+}  // namespace
+
 H5Output H5Output::create(const std::string& final_path) {
   ErrGuard g;
   if (final_path.empty()) throw IoError("cannot create output: empty path");
@@ -95,8 +103,7 @@ H5Output H5Output::create(const std::string& final_path) {
     fs::remove(f.path, ignore);  // HDF5 may have created it before failing
     throw IoError("cannot create " + f.path + (d.empty() ? "" : " (HDF5: " + d + ")"));
   }
-  if (H5Fset_libver_bounds(f.fid, kObjectLowBound, H5F_LIBVER_V110) < 0)
-    fail("cannot set the object format of " + f.path);
+  use_object_format(f.fid, f.path);
   out.set_attr_int("/", "complete", 0);
   out.set_attr_int("/", "io_format_version", kFormatVersion);
   f.h5flush();
@@ -119,8 +126,7 @@ H5Output H5Output::open_append(const std::string& path) {
   // keep their chunk index); a format-1 file keeps its format.
   H5F_info2_t info;
   if (H5Fget_info2(f.fid, &info) < 0) fail("cannot read the superblock of " + path);
-  if (info.super.version >= 2 && H5Fset_libver_bounds(f.fid, kObjectLowBound, H5F_LIBVER_V110) < 0)
-    fail("cannot set the file format of " + path);
+  if (info.super.version >= 2) use_object_format(f.fid, path);
   out.set_attr_int("/", "complete", 0);
   f.h5flush();
   return out;
