@@ -48,7 +48,10 @@ for h in "${HARNESSES[@]}"; do targets+=(--target "fuzz_$h"); done
 cmake --build build-fuzz -j"$(nproc)" "${targets[@]}"
 
 # The harnesses' own allocations at exit (static configs, HDF5's free lists) are not leaks of an input.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+# A 16 MB quarantine (default 256 MB): a use after free is still caught while the block is among
+# the last 16 MB freed; the default's recycling and page faults cost fuzz_h5 a quarter of its CPU
+# (its corpus replayed: 2.21 + 0.86 s user + sys -> 1.95 + 0.30 s).
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:quarantine_size_mb=16}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
 failed=()
 for h in "${HARNESSES[@]}"; do
