@@ -9,8 +9,10 @@ eval_seed: 1000
 run_name: "{name}_s{seed}"
 eval_name: "env{env}_{test}_{method}_s{seed}"
 resources: {fill_cores: 1}
-# The checkpoint each run flies: the best on 50 validation pairs a direction (huauv select).
-select: {pairs: 50, seed: 777}
+# The checkpoint each run flies: the best on 200 validation pairs a direction (huauv select). On
+# env 2 the picks are far from saturated, and 50 pairs picked on noise: 200 lift the map air ->
+# water on 3 of 4 DDPG seeds and on every SAC seed (results/navigator/validation200_*_env2/).
+select: {pairs: 200, seed: 778}
 experiments:
   - {name: nav_ddpg_env2, experiment: navigator/ddpg_env2.yaml, method: ddpg, env: 2, runtime: 480, cost: 30}
   - {name: nav_sac_env2, experiment: navigator/sac_env2.yaml, method: sac, env: 2, runtime: 480, cost: 70}
