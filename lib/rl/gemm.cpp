@@ -304,9 +304,10 @@ void gemm_blocked(GemmPrecision prec, Op ta, Op tb, int m, int n, int k, const f
 
 // Products below this many FLOPs stay on one thread (a dispatch costs microseconds).
 constexpr double kParallelFlops = 1e6;
-// Chunks per thread: more chunks let the running threads absorb one that is not scheduled
-// (a shared machine), at the price of packing the shared operand once more per chunk.
-constexpr int kChunksPerThread = 2;
+// Chunks per thread. Each chunk packs the shared operand again; two a thread (to absorb a thread
+// that a shared machine does not schedule) cost 8 % of the DDPG and 6 % of the SAC bf16 update
+// at 2 threads on a quiet machine, and 10 % of the BF16 GEMM (docs/speed.md).
+constexpr int kChunksPerThread = 1;
 
 // gemm_avx512 on s.threads() threads: C split into chunks of whole micro-panels of rows (kMR)
 // or of columns (kNR), whichever gives the shorter critical path (ties: the longer dimension,
