@@ -50,7 +50,7 @@ set_tests_properties(workflow_kill_resume PROPERTIES TIMEOUT 300 LABELS workflow
 # Sweep specs: expansion (names, overrides, manifest) and errors (exit 2 naming file and key).
 add_test(NAME workflow_sweep_spec
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/workflow/spec.sh ${CMAKE_BINARY_DIR}/workflow_sweep_spec)
-set_tests_properties(workflow_sweep_spec PROPERTIES TIMEOUT 120 LABELS workflow
+set_tests_properties(workflow_sweep_spec PROPERTIES TIMEOUT 240 LABELS workflow
                      ENVIRONMENT "HUAUV_BIN=$<TARGET_FILE:huauv>")
 
 # The trainings start longest first, by the spec's cost (workflow/scripts/longest_first.py).

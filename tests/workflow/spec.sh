@@ -5,7 +5,7 @@
 # Table II specs keep the names the report and figures read (table2_seeds: 32 runs); the mirror
 # sweep flies four tests and trains table2/sac_env2.yaml plus the augmentation only; the
 # trainings' threads and fill_cores come from resources or the experiment (default 1, 0); bad
-# specs exit 2 naming file and key.
+# specs exit 2 naming file and key; every committed spec prepares.
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 W=$(realpath -m "${1:?usage: spec.sh WORKDIR}")
@@ -154,5 +154,12 @@ select: {pairs: 5, nope: 1}" "select takes pairs (per direction), seed and edge_
 for v in -0.1 1.5 true '"half"'; do
   bad "$E
 select: {pairs: 5, edge_fraction: $v}" "select: edge_fraction must be a number in [0, 1]"
+done
+# Every committed spec prepares: each of its experiments resolves with this binary and its
+# names expand (a spec users run, such as navigator_env2.yaml's TD3 arm, cannot rot unseen).
+for f in "$REPO"/configs/sweeps/*.yaml; do
+  n=$(basename "$f" .yaml)
+  $S prepare "$f" "$W/all/$n" --bin "$BIN" >/dev/null || fail "$f does not prepare"
+  [ "$(grep -c '^train,' "$W/all/$n/manifest.csv")" -gt 0 ] || fail "$f: no training in its manifest"
 done
 echo "sweep_spec: PASS"
