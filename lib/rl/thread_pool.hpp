@@ -57,8 +57,9 @@ class ThreadPool {
 // up to 2 contiguous ranges per thread (running threads absorb one that is not scheduled; unlike
 // a GEMM's chunks, one a thread, a range repacks nothing). Inner boundaries lie at first + a
 // multiple of step, each range holds at least min_len elements of whole steps, and where they
-// fall depends on (n, pool size, min_len, step, first) only; f must compute every element the same whichever range holds it, and is then
-// bit-identical for every thread count. One call f(0, n) without a pool or when n is too short.
+// fall depends on (n, pool size, min_len, step, first) only; f must compute every element the
+// same whichever range holds it, and is then bit-identical for every thread count. One call
+// f(0, n) without a pool or when n is too short.
 template <class F>
 void parallel_ranges(ThreadPool* pool, std::size_t n, std::size_t min_len, F&& f, std::size_t step = 1,
                      std::size_t first = 0) {
