@@ -157,8 +157,10 @@ select: {pairs: 5, edge_fraction: $v}" "select: edge_fraction must be a number i
 done
 # Every committed spec prepares: each of its experiments resolves with this binary and its
 # names expand (a spec users run, such as navigator_env2.yaml's TD3 arm, cannot rot unseen).
+# The specs prepared and checked above are not prepared again.
 for f in "$REPO"/configs/sweeps/*.yaml; do
   n=$(basename "$f" .yaml)
+  case $n in critic_loss | table2 | table2_seeds | mirror_sac_env2 | paper_ddpg_ablation) continue ;; esac
   $S prepare "$f" "$W/all/$n" --bin "$BIN" >/dev/null || fail "$f does not prepare"
   [ "$(grep -c '^train,' "$W/all/$n/manifest.csv")" -gt 0 ] || fail "$f: no training in its manifest"
 done
