@@ -68,6 +68,12 @@ const std::vector<Find> kFinds = {
     // Found by fuzz_h5 after 2,391 executions: an object header whose size asks HDF5 for 8 TiB.
     // HDF5 reports the failed malloc; ASan aborted on it (fuzz/harness.cpp sets its options).
     {"h5", "header_size_8tib", "eval/e.h5: cannot open / (HDF5: memory allocation failed"},
+    // Found by fuzz_h5 after 14,258 executions (7,134 of its campaign): a format-1 file whose
+    // version-1 root header (no checksum) holds an attribute whose dataspace is 64,008 bytes long
+    // in a 64-byte message; HDF5 1.10 copied the value from past the header's heap block (ASan:
+    // heap-buffer-overflow in H5O_attr_decode). Such headers are checked before an object opens.
+    {"h5", "attr_value_past_header",
+     "eval/e.h5: /: corrupt object header (attribute's name, datatype and dataspace past its message)"},
 };
 
 }  // namespace

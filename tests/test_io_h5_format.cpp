@@ -325,3 +325,91 @@ TEST_F(H5Test, FormatOneHeapsThatHdf5WouldMisreadAreRefused) {
     EXPECT_NE(e.find("kind"), std::string::npos) << at << ": " << e;
   }
 }
+
+// Version-1 object headers (format 1) carry no checksum, and HDF5 1.10 copies an attribute's
+// value, a fill value and a compact dataset's data by sizes read from inside their messages,
+// unchecked (a fuzzer's find: an attribute's value read from past the header). A file HDF5
+// writes with its earliest format (superblock 0, version-1 headers) holds all three on one
+// dataset; each size, enlarged past its message, is refused naming the object; undamaged, it reads.
+TEST_F(H5Test, FormatOneHeadersThatHdf5WouldOverrunAreRefused) {
+  const std::string src = file("v1.h5");
+  {
+    hid_t f = H5Fcreate(src.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t n = 4;
+    hid_t space = H5Screate_simple(1, &n, nullptr);
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_layout(dcpl, H5D_COMPACT);
+    const std::int64_t fill = -7;
+    H5Pset_fill_value(dcpl, H5T_STD_I64LE, &fill);
+    hid_t d = H5Dcreate2(f, "c", H5T_STD_I64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    const std::int64_t v[4] = {1, 2, 3, 4};
+    H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+    const hsize_t two = 2;
+    hid_t aspace = H5Screate_simple(1, &two, nullptr);
+    hid_t a = H5Acreate2(d, "a", H5T_IEEE_F64LE, aspace, H5P_DEFAULT, H5P_DEFAULT);
+    const double av[2] = {0.5, 1.5};
+    H5Awrite(a, H5T_NATIVE_DOUBLE, av);
+    H5Aclose(a);
+    H5Sclose(aspace);
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  H5O_info_t info;
+  {
+    hid_t f = H5Fopen(src.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(H5Oget_info_by_name2(f, "c", &info, H5O_INFO_BASIC, H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  const std::string bytes = slurp(src);
+  const auto u16_at = [&](std::size_t at) { return std::uint16_t(std::uint8_t(bytes[at]) | std::uint8_t(bytes[at + 1]) << 8); };
+  ASSERT_EQ(bytes[info.addr], 1);  // a version-1 header: messages from +16, 8-byte aligned
+  std::uint32_t chunk = 0;
+  std::memcpy(&chunk, bytes.data() + info.addr + 8, 4);
+  std::size_t fill_at = 0, layout_at = 0, attr_at = 0;  // message bodies
+  for (std::size_t p = info.addr + 16; p + 8 <= info.addr + 16 + chunk; p += 8 + u16_at(p + 2)) {
+    const unsigned type = u16_at(p);
+    if (type == 0x0005) fill_at = p + 8;
+    if (type == 0x0008) layout_at = p + 8;
+    if (type == 0x000C) attr_at = p + 8;
+  }
+  ASSERT_TRUE(fill_at && layout_at && attr_at);
+  {
+    H5Reader rd(src);
+    EXPECT_EQ(rd.read_i64("/c"), (std::vector<std::int64_t>{1, 2, 3, 4}));
+    EXPECT_EQ(rd.get_attr_doubles("/c", "a"), (std::vector<double>{0.5, 1.5}));
+  }
+  // The fill value message, version 2: version, allocation and write times, defined, size (4 bytes).
+  ASSERT_EQ(bytes[fill_at], 2);
+  ASSERT_EQ(bytes[fill_at + 3], 1);
+  // The layout, version 3, compact: version, class 0, size (2 bytes) of the data that follows.
+  ASSERT_EQ(bytes[layout_at], 3);
+  ASSERT_EQ(bytes[layout_at + 1], 0);
+  ASSERT_EQ(u16_at(layout_at + 2), 32);
+  // The attribute, version 1: name, datatype and dataspace each padded to 8 bytes; the
+  // dataspace (version 1) has its dimensions from its byte 8.
+  ASSERT_EQ(bytes[attr_at], 1);
+  const auto pad8 = [](std::size_t k) { return (k + 7) / 8 * 8; };
+  const std::size_t dims_at = attr_at + 8 + pad8(u16_at(attr_at + 2)) + pad8(u16_at(attr_at + 4)) + 8;
+  ASSERT_EQ(bytes[dims_at], 2);
+  struct Damage {
+    std::size_t at;
+    std::uint32_t value;
+    int width;
+    const char* why;
+  };
+  const Damage damages[] = {{fill_at + 4, 4096, 4, "fill value past its message"},
+                            {layout_at + 2, 4096, 2, "compact dataset's data past its message"},
+                            {dims_at, 4096, 4, "attribute value past its message"}};
+  int n = 0;
+  for (const Damage& d : damages) {
+    std::string damaged = bytes;
+    std::memcpy(damaged.data() + d.at, &d.value, d.width);
+    const std::string p = file("v1_" + std::to_string(n++) + ".h5");
+    std::ofstream(p, std::ios::binary) << damaged;
+    H5Reader rd(p);
+    const std::string e = bad_file_error([&] { rd.read_i64("/c"); rd.get_attr_doubles("/c", "a"); });
+    EXPECT_NE(e.find(p + ": /c: corrupt object header (" + d.why + ")"), std::string::npos) << d.why << ": " << e;
+  }
+}

@@ -1,5 +1,7 @@
 #include "io/h5_handles.hpp"
 
+#include "io/h5_header_check.hpp"
+
 #include <cstring>
 
 // The sanitizers' settings in every sanitized binary that reads HDF5 (huauv, the tests, the
@@ -196,6 +198,7 @@ Obj open_object(hid_t fid, const std::string& file, const std::string& path, boo
     if (!create) throw IoError(file + ": no object " + p);
     create_groups(fid, p, file);
   }
+  if (!check_object_header(fid, p.c_str(), file, p)) fail(file + ": cannot open " + p);
   Obj o(H5Oopen(fid, p.c_str(), H5P_DEFAULT));
   if (!o.ok()) fail(file + ": cannot open " + p);
   return o;
@@ -209,10 +212,20 @@ bool valid_name(const std::string& n) {
 struct ListCtx {
   std::vector<std::string> names;
   H5I_type_t want;
+  const std::string* file;
+  std::string group;
+  std::string error;  // a corrupt header: thrown once the iteration has ended
 };
 herr_t list_cb(hid_t gid, const char* name, const H5L_info_t*, void* data) {
   auto* ctx = static_cast<ListCtx*>(data);
-  hid_t o = H5Oopen(gid, name, H5P_DEFAULT);
+  bool loaded = false;
+  try {
+    loaded = check_object_header(gid, name, *ctx->file, join(ctx->group, name));
+  } catch (const IoError& e) {
+    ctx->error = e.what();
+    return -1;
+  }
+  hid_t o = loaded ? H5Oopen(gid, name, H5P_DEFAULT) : -1;
   if (o < 0) {
     H5Eclear2(H5E_DEFAULT);
     return 0;  // dangling soft/external link: skip
@@ -232,9 +245,14 @@ std::vector<std::string> list_children(hid_t fid, const std::string& file, const
   if (gcpl.ok() && H5Pget_link_creation_order(gcpl.get(), &flags) >= 0 &&
       (flags & H5P_CRT_ORDER_INDEXED))
     idx = H5_INDEX_CRT_ORDER;
-  ListCtx ctx{{}, want};
-  if (H5Literate(g.get(), idx, H5_ITER_INC, nullptr, list_cb, &ctx) < 0)
+  ListCtx ctx{{}, want, &file, norm_path(group), {}};
+  if (H5Literate(g.get(), idx, H5_ITER_INC, nullptr, list_cb, &ctx) < 0) {
+    if (!ctx.error.empty()) {
+      H5Eclear2(H5E_DEFAULT);
+      throw IoError(ctx.error);
+    }
     fail(file + ": cannot list " + norm_path(group));
+  }
   return ctx.names;
 }
 

@@ -3,6 +3,7 @@
 
 #include "io/h5_attributes.hpp"
 #include "io/h5_guarded_driver.hpp"
+#include "io/h5_header_check.hpp"
 
 namespace fs = std::filesystem;
 
@@ -78,6 +79,7 @@ DsInfo ds_info(hid_t ds, const std::string& where) {
 Dset open_dataset(hid_t fid, const std::string& file, const std::string& path) {
   std::string p = norm_path(path);
   if (!path_exists(fid, p)) throw IoError(file + ": no dataset " + p);
+  if (!check_object_header(fid, p.c_str(), file, p)) fail(file + ": cannot open dataset " + p);
   Dset d(H5Dopen2(fid, p.c_str(), H5P_DEFAULT));
   if (!d.ok()) fail(file + ": cannot open dataset " + p);
   return d;

@@ -1,0 +1,198 @@
+// Internal to lib/io: the bounds HDF5 1.10 does not check in a version-1 object header.
+//
+// Version-1 headers (the HDF5 1.6 format: huauv's files before format 3) carry no checksum, and
+// HDF5 1.10 decodes some of their messages by sizes read from inside the message: an attribute
+// copies (datatype size x dataspace points) bytes of value (H5O_attr_decode), a fill value and a
+// compact layout copy their stated sizes. A damaged size reads past the message, and past the
+// heap block that holds it: fuzz_h5 found the attribute's (tests/data/fuzz/h5/attr_value_past_header).
+// Before an object is opened, its header is read here from the file and every such message is
+// checked against the message's own length (the format: HDF5 File Format Specification 2.0,
+// IV.A.1.a and IV.A.2). Version-2 headers ("OHDR") are checksummed and left to HDF5.
+#include "io/h5_header_check.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <set>
+#include <vector>
+
+namespace huauv::io::detail {
+
+namespace {
+
+struct FileBytes {
+  int fd = -1;
+  std::uint64_t eof = 0;
+  // Bytes past the end read as zeros, as the guarded driver gives them to HDF5.
+  std::vector<unsigned char> read(std::uint64_t off, std::uint64_t n) const {
+    std::vector<unsigned char> b(static_cast<size_t>(n), 0);
+    std::uint64_t got = 0;
+    while (off + got < eof && got < n) {
+      const ssize_t r = ::pread(fd, b.data() + got, static_cast<size_t>(std::min(n - got, eof - off - got)),
+                                static_cast<off_t>(off + got));
+      if (r <= 0) break;
+      got += static_cast<std::uint64_t>(r);
+    }
+    return b;
+  }
+};
+
+std::uint64_t le(const unsigned char* p, unsigned n) {
+  std::uint64_t v = 0;  // little-endian; HDF5 keeps the low 8 bytes of a longer field
+  for (unsigned i = 0; i < n && i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+  return v;
+}
+std::uint64_t pad8(std::uint64_t n) { return (n + 7) & ~std::uint64_t{7}; }
+
+struct Sizes {
+  std::uint64_t base = 0;  // where the superblock is: HDF5's addresses count from there
+  unsigned addr = 8, length = 8;
+  bool ok = false;
+};
+
+Sizes superblock(const FileBytes& f) {
+  static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  for (std::uint64_t at = 0; at + 16 <= f.eof; at = at ? 2 * at : 512) {
+    const auto b = f.read(at, 16);
+    if (std::memcmp(b.data(), sig, sizeof sig) != 0) continue;
+    Sizes s;
+    s.base = at;
+    s.addr = b[8] <= 1 ? b[13] : b[9];
+    s.length = b[8] <= 1 ? b[14] : b[10];
+    auto valid = [](unsigned n) { return n == 2 || n == 4 || n == 8 || n == 16 || n == 32; };
+    s.ok = valid(s.addr) && valid(s.length);
+    return s;
+  }
+  return {};
+}
+
+// Why a message would be decoded past its end, or "" where it fits.
+std::string attribute_overrun(const unsigned char* b, std::uint64_t n, unsigned length_size) {
+  if (n < 8) return "attribute message shorter than its header";
+  const unsigned version = b[0];
+  if (version < 1 || version > 3) return "";  // HDF5 refuses the version itself
+  if (version >= 2 && (b[1] & 0x03)) return "";  // shared datatype or dataspace: not inline
+  const std::uint64_t name = le(b + 2, 2), dt = le(b + 4, 2), ds = le(b + 6, 2);
+  const auto part = [&](std::uint64_t k) { return version == 1 ? pad8(k) : k; };
+  const std::uint64_t dt_at = (version == 3 ? 9 : 8) + part(name);
+  const std::uint64_t ds_at = dt_at + part(dt);
+  const std::uint64_t data_at = ds_at + part(ds);
+  if (data_at > n) return "attribute's name, datatype and dataspace past its message";
+  if (dt < 8) return "attribute datatype shorter than its header";
+  const std::uint64_t elem = le(b + dt_at + 4, 4);
+  if (ds < 4) return "attribute dataspace shorter than its header";
+  const unsigned char* s = b + ds_at;
+  const unsigned ds_version = s[0], rank = s[1], flags = s[2];
+  if (rank > 32) return "";  // HDF5 refuses it
+  std::uint64_t points = 1;
+  std::uint64_t dims_at = 0;
+  if (ds_version == 1) {
+    dims_at = 8;
+  } else if (ds_version == 2) {
+    dims_at = 4;
+    if (s[3] == 2) points = 0;  // null dataspace
+  } else {
+    return "";  // HDF5 refuses the version
+  }
+  const std::uint64_t dims_len = std::uint64_t{rank} * length_size * ((flags & 1) ? 2 : 1);
+  if (dims_at + dims_len > ds) return "attribute dataspace's dimensions past its length";
+  for (unsigned i = 0; i < rank && points > 0; ++i) {
+    const std::uint64_t d = le(s + dims_at + std::uint64_t{i} * length_size, length_size);
+    if (d != 0 && points > n / d) return "attribute value past its message";
+    points *= d;
+  }
+  if (elem != 0 && points > n / elem) return "attribute value past its message";
+  if (data_at + elem * points > n) return "attribute value past its message";
+  return "";
+}
+
+std::string fill_overrun(unsigned type, const unsigned char* b, std::uint64_t n) {
+  if (type == 0x0004) {  // old fill value: size, value
+    if (n < 4) return "fill value message shorter than its header";
+    return 4 + le(b, 4) > n ? "fill value past its message" : "";
+  }
+  if (n < 2) return "fill value message shorter than its header";
+  const unsigned version = b[0];
+  std::uint64_t at = 0;
+  if (version == 1 || version == 2) {
+    if (n < 4) return "fill value message shorter than its header";
+    if (b[3] == 0) return "";  // no value defined
+    at = 4;
+  } else if (version == 3) {
+    if (!(b[1] & 0x20)) return "";  // no value stored
+    at = 2;
+  } else {
+    return "";
+  }
+  if (at + 4 > n) return "fill value size past its message";
+  const std::uint64_t size = le(b + at, 4);
+  if ((version == 1 || version == 2) && size >= 0x80000000u) return "";  // negative: undefined
+  return at + 4 + size > n ? "fill value past its message" : "";
+}
+
+std::string layout_overrun(const unsigned char* b, std::uint64_t n) {
+  if (n < 2 || b[0] != 3 || b[1] != 0) return "";  // only version 3's compact layout copies data
+  if (n < 4) return "compact layout shorter than its header";
+  return 4 + le(b + 2, 2) > n ? "compact dataset's data past its message" : "";
+}
+
+}  // namespace
+
+std::string header_overrun(int fd, std::uint64_t header_addr) {
+  struct stat st {};
+  if (fd < 0 || ::fstat(fd, &st) != 0) return "";
+  FileBytes f{fd, static_cast<std::uint64_t>(st.st_size)};
+  const Sizes s = superblock(f);
+  if (!s.ok) return "";  // HDF5 cannot have opened it
+  const auto prefix = f.read(s.base + header_addr, 16);
+  if (prefix[0] != 1) return "";  // "OHDR" (version 2, checksummed) or a version HDF5 refuses
+  struct Chunk {
+    std::uint64_t addr, size;
+  };
+  std::vector<Chunk> todo{{header_addr + 16, le(prefix.data() + 8, 4)}};
+  std::set<std::uint64_t> seen;
+  while (!todo.empty()) {
+    const Chunk c = todo.back();
+    todo.pop_back();
+    if (!seen.insert(c.addr).second) continue;  // a loop: HDF5 refuses it
+    if (seen.size() > 4096 || c.size > f.eof) return "";  // HDF5 refuses these before decoding
+    const auto chunk = f.read(s.base + c.addr, c.size);
+    for (std::uint64_t p = 0; p + 8 <= chunk.size();) {
+      const unsigned type = static_cast<unsigned>(le(&chunk[p], 2));
+      const std::uint64_t size = le(&chunk[p + 2], 2);
+      const unsigned flags = chunk[p + 4];
+      const std::uint64_t body = p + 8;
+      if (body + size > chunk.size()) return "";  // HDF5 refuses a message past its chunk
+      const unsigned char* m = chunk.data() + body;
+      std::string why;
+      if (flags & 0x02) {
+        // shared: the message holds a reference, not the value
+      } else if (type == 0x000C) {
+        why = attribute_overrun(m, size, s.length);
+      } else if (type == 0x0004 || type == 0x0005) {
+        why = fill_overrun(type, m, size);
+      } else if (type == 0x0008) {
+        why = layout_overrun(m, size);
+      } else if (type == 0x0010 && size >= s.addr + s.length) {
+        todo.push_back({le(m, s.addr), le(m + s.addr, s.length)});
+      }
+      if (!why.empty()) return why;
+      p = body + size;
+    }
+  }
+  return "";
+}
+
+bool check_object_header(hid_t loc, const char* name, const std::string& file, const std::string& obj) {
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(loc, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return false;
+  Hid<H5Fclose> fid(H5Iget_file_id(loc));
+  void* handle = nullptr;
+  if (!fid.ok() || H5Fget_vfd_handle(fid.get(), H5P_DEFAULT, &handle) < 0 || !handle) return false;
+  const std::string why = header_overrun(*static_cast<int*>(handle), info.addr);
+  if (!why.empty()) throw IoError(file + ": " + norm_path(obj) + ": corrupt object header (" + why + ")");
+  return true;
+}
+
+}  // namespace huauv::io::detail
