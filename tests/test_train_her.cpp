@@ -252,6 +252,7 @@ class RecordingAgent : public rl::Agent {
   void load_networks_from(const Agent&) override {}
   Method method() const override { return Method::ddpg; }
   void set_threads(int) override {}
+  void set_lr_scale(double) override {}
 };
 }  // namespace
 

@@ -251,6 +251,10 @@ struct AgentParams {
   std::vector<int> critic_hidden = {512, 512, 512};
   double actor_lr = 1e-3;
   double critic_lr = 1e-3;
+  // The actor's and critics' learning rates fall linearly over the training's episodes, from
+  // actor_lr / critic_lr at the first to this fraction of them after the last (train.episodes
+  // of the run; rl/agent.hpp, set_lr_scale). 1: constant (the paper). SAC's alpha_lr stays.
+  double lr_decay_to = 1.0;
   double alpha_lr = 1e-3;       // SAC temperature; 0 keeps alpha fixed at init_alpha
   double gamma = 0.99;
   // Left out of a config: the method's default_tau(), filled in when the config is resolved, so

@@ -224,6 +224,7 @@ void fields(V& v, AgentParams& p) {
   v("actor_lr", p.actor_lr, positive);
   v("critic_lr", p.critic_lr, positive);
   v("alpha_lr", p.alpha_lr, nonneg);
+  v("lr_decay_to", p.lr_decay_to, Range{0.0, 1.0, true, false});
   v("gamma", p.gamma, unit);
   v("tau", p.tau, unit);
   v("batch_size", p.batch_size, Range{1, 1e6});

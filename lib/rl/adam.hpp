@@ -109,6 +109,7 @@ class Adam {
 
   std::int64_t step_count() const { return t_; }
   double lr() const { return lr_; }
+  void set_lr(double lr) { lr_ = lr; }
   std::size_t size() const { return m_.size(); }
   const T* first_moment() const { return m_.data(); }
   const T* second_moment() const { return v_.data(); }

@@ -55,6 +55,10 @@ class Agent {
   // Results are bit-identical for every count (rl/gemm.hpp), so it is no part of a checkpoint.
   virtual void set_threads(int threads) = 0;
   virtual double alpha() const { return 0.0; }
+  // The actor's and critics' learning rates from now on: actor_lr and critic_lr times `scale`
+  // (agent.lr_decay_to's schedule; 1 restores them exactly). Not saved: the trainer sets it
+  // from the episode count before each training episode, a resumed one included.
+  virtual void set_lr_scale(double scale) = 0;
 };
 
 // Stores one env transition the way the training loop does: an arrival is pushed

@@ -70,6 +70,10 @@ class Ddpg final : public Agent {
   void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::ddpg; }
   void set_threads(int threads) override { nets_->set_threads(threads); }
+  void set_lr_scale(double scale) override {
+    actor_opt_.set_lr(p_.actor_lr * scale);
+    critic_opt_.set_lr(p_.critic_lr * scale);
+  }
 
   const DdpgLearner<float>& learner() const { return *nets_; }
   DdpgLearner<float>& learner() { return *nets_; }

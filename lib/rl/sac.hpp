@@ -83,6 +83,10 @@ class Sac final : public Agent {
   void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::sac; }
   void set_threads(int threads) override { nets_->set_threads(threads); }
+  void set_lr_scale(double scale) override {
+    actor_opt_.set_lr(p_.actor_lr * scale);
+    critic_opt_.set_lr(p_.critic_lr * scale);
+  }
   double alpha() const override;
 
   const SacLearner<float>& learner() const { return *nets_; }

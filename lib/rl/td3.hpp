@@ -71,6 +71,10 @@ class Td3 final : public Agent {
   void load_networks_from(const Agent& trained) override;
   Method method() const override { return Method::td3; }
   void set_threads(int threads) override { nets_->set_threads(threads); }
+  void set_lr_scale(double scale) override {
+    actor_opt_.set_lr(p_.actor_lr * scale);
+    critic_opt_.set_lr(p_.critic_lr * scale);
+  }
 
   const Td3Learner<float>& learner() const { return *nets_; }
   Td3Learner<float>& learner() { return *nets_; }

@@ -127,6 +127,14 @@ class ProgressMeter {
   std::deque<double> recent_;
 };
 
+}  // namespace
+
+double lr_schedule_scale(double decay_to, int episode, int episodes) {
+  return 1.0 - (1.0 - decay_to) * static_cast<double>(episode) / static_cast<double>(episodes);
+}
+
+namespace {
+
 // One episode of the docs/model.md §5 protocol: act, step, log the step, store the transition and
 // update (training episodes only). Returns the episode's record without the wall time.
 EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEnv& env, rl::Agent& agent,
@@ -137,6 +145,9 @@ EpisodeRecord run_episode(const ExperimentConfig& cfg, std::uint64_t seed, NavEn
   const std::uint64_t episode_seed = Rng::derive(seed, rng_stream::episode(static_cast<std::uint64_t>(e)));
   env.reset_training(episode_seed, static_cast<std::uint64_t>(e));
   if (her) her->begin_episode();
+  // Set at every training episode (not saved): a resumed run continues the same schedule.
+  if (!is_eval && cfg.agent.lr_decay_to != 1.0)
+    agent.set_lr_scale(lr_schedule_scale(cfg.agent.lr_decay_to, e, cfg.train.episodes));
   EpisodeRecord rec;
   rec.episode = e;
   rec.eval = is_eval;

@@ -56,6 +56,10 @@ std::string resume_config_difference(const std::string& stored, const Experiment
 // the key), or 0 where this binary cannot read the identity.
 int trained_rng_streams(const std::string& stored);
 
+// agent.lr_decay_to's learning-rate factor for training episode `episode` (0-based) of
+// `episodes`: 1 at the first, falling linearly to decay_to after the last.
+double lr_schedule_scale(double decay_to, int episode, int episodes);
+
 TrainResult run_training(const ExperimentConfig& cfg, const TrainOptions& opt, const std::atomic<bool>& stop,
                          const std::function<void(const TrainProgress&)>& progress = {});
 
