@@ -1,0 +1,15 @@
+# A lever on the env-2 DDPG navigator (results/navigator/): its learning rates falling to a
+# tenth (agent.lr_decay_to), one change to configs/experiments/navigator/ddpg_env2.yaml, trained
+# and chosen as the navigator is (200 validation pairs a direction, seed 778), 4 training
+# seeds, each flown on both Table II tests.
+# Run it: scripts/workflow.sh configs/sweeps/navigator_env2_lrdecay.yaml OUT (docs/cluster.md).
+seeds: 4
+tests: [air_water, water_air]
+trials: 100
+eval_seed: 1000
+run_name: "{name}_s{seed}"
+eval_name: "env{env}_{test}_{name}_s{seed}"
+resources: {fill_cores: 1}
+select: {pairs: 200, seed: 778}
+experiments:
+  - {name: lev_ddpg_env2_lrdecay, experiment: navigator/ablations/ddpg_env2_lrdecay.yaml, method: ddpg, env: 2, runtime: 480, cost: 30}
