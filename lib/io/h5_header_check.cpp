@@ -151,12 +151,15 @@ std::string header_overrun(int fd, std::uint64_t header_addr) {
     std::uint64_t addr, size;
   };
   std::vector<Chunk> todo{{header_addr + 16, le(prefix.data() + 8, 4)}};
+  // HDF5 has loaded every chunk already (H5Oget_info, below), refusing chunks past the end of
+  // the file and misaligned messages; these bounds only keep the walk itself finite.
   std::set<std::uint64_t> seen;
+  std::uint64_t read = 0;
   while (!todo.empty()) {
     const Chunk c = todo.back();
     todo.pop_back();
-    if (!seen.insert(c.addr).second) continue;  // a loop: HDF5 refuses it
-    if (seen.size() > 4096 || c.size > f.eof) return "";  // HDF5 refuses these before decoding
+    read += c.size;
+    if (!seen.insert(c.addr).second || c.size > f.eof || read > f.eof) return "";
     const auto chunk = f.read(s.base + c.addr, c.size);
     for (std::uint64_t p = 0; p + 8 <= chunk.size();) {
       const unsigned type = static_cast<unsigned>(le(&chunk[p], 2));
