@@ -46,6 +46,8 @@ def normal(text):
         d["agent"].pop("her")
     if d["agent"].get("precision") == "fp32":
         d["agent"].pop("precision")
+    if d["agent"].get("lr_decay_to") == 1:
+        d["agent"].pop("lr_decay_to")
     if d["task"].get("start_sampling") == "fixed" and d["task"].get("tank_clearance") == 0.85:
         d["task"].pop("start_sampling")
         d["task"].pop("tank_clearance")
