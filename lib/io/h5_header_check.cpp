@@ -1,6 +1,6 @@
 // Internal to lib/io: the bounds HDF5 1.10 does not check in a version-1 object header.
 //
-// Version-1 headers (the HDF5 1.6 format: huauv's files before format 3) carry no checksum, and
+// Version-1 headers (HDF5's 1.0 format: huauv's format-1 files) carry no checksum, and
 // HDF5 1.10 decodes some of their messages by sizes read from inside the message: an attribute
 // copies (datatype size x dataspace points) bytes of value (H5O_attr_decode), a fill value and a
 // compact layout copy their stated sizes. A damaged size reads past the message, and past the
