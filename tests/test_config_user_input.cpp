@@ -100,3 +100,32 @@ TEST(YamlLimits, AnAliasInsideItsOwnAnchorAndDeepNestingAreRefused) {
     EXPECT_EQ(std::string(e.what()), "--set seed=&a [*a]: the YAML nests more than 100 levels deep (an alias inside its own anchor?)");
   }
 }
+
+// A name in a config is one line of printable UTF-8: what the dump writes reads back to it.
+// Accepted: ASCII, 2-, 3- and 4-byte UTF-8. Refused by key and byte: broken and overlong UTF-8,
+// a surrogate, C0 and C1 controls, DEL, YAML 1.1's line and paragraph separators (a fuzzer's
+// find: a scenario name of such bytes dumped as another name).
+TEST(Names, AreOneLineOfPrintableUtf8) {
+  const auto d = dir();
+  const std::string f = (d / "name.yaml").string();
+  for (const std::string ok : {"tank", "réservoir", "水槽", "tank 🌊"}) {
+    write(f, "scenario: {base: env1, name: \"" + ok + "\"}\n");
+    EXPECT_EQ(resolve_config(f).cfg.scenario.name, ok);
+  }
+  const std::pair<std::string, std::string> bad[] = {
+      {"a\xFD", "not UTF-8 (byte 0xFD at 1)"},         {"\xC3", "not UTF-8 (byte 0xC3 at 0)"},
+      {"\xC0\xAF", "not UTF-8 (byte 0xC0 at 0)"},      {"x\xED\xA0\x80", "not UTF-8 (byte 0xED at 1)"},
+      {"a\\tb", "(U+0009 at byte 1)"},                  {"a\\rb", "(U+000D at byte 1)"},
+      {"a\\x7Fb", "(U+007F at byte 1)"},                {"a\xC2\x85", "(U+0085 at byte 1)"},
+      {"a\xE2\x80\xA8", "(U+2028 at byte 1)"},          {"\\0", "(U+0000 at byte 0)"}};
+  for (const auto& [name, why] : bad) {
+    write(f, "scenario: {base: env1, name: \"" + name + "\"}\n");
+    const std::string e = error_of(f);
+    EXPECT_NE(e.find("scenario.name: expected one line of printable UTF-8 text, got "), std::string::npos) << e;
+    EXPECT_NE(e.find(why), std::string::npos) << name << ": " << e;
+  }
+  write(f, "scenario: {base: env1, tests: {\"a\\nb\": {start: [0, 0, 2.5], target: [2, 3, -1]}}}\n");
+  EXPECT_NE(error_of(f).find("a test name must be one line of printable UTF-8 text, got a control character"),
+            std::string::npos)
+      << error_of(f);
+}

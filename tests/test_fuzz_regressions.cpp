@@ -62,6 +62,9 @@ const std::vector<Find> kFinds = {
     // Found by fuzz_config after 3,753 executions: an alias inside its own anchor; the node
     // count's walk recursed until the stack ran out (ASan: stack-overflow).
     {"config", "alias_in_own_anchor", "c0.yaml: the YAML nests more than 100 levels deep"},
+    // Found by fuzz_config after 899,532 executions (632,477 of its campaign): a scenario name
+    // of bytes that are not UTF-8, with a carriage return and NULs; the dump wrote another name.
+    {"config", "name_not_utf8", "scenario.name: expected one line of printable UTF-8 text, got not UTF-8 (byte 0xFD at 1)"},
     // Found by fuzz_h5 after 256 executions: a format-1 eval file whose global heap has a free
     // space of size 0; HDF5 1.10 walked it for good (huauv report hung, SIGTERM or not).
     {"h5", "global_heap_hang", "eval/e.h5: attribute 'kind' of / (HDF5: driver read request failed"},

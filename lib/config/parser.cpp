@@ -133,6 +133,8 @@ void Parser::operator()(const Key& key, std::string& x) {
     return;
   }
   if (!n.IsScalar()) fail(n.Mark(), full(key.name), std::string("expected a string, got a ") + kind(n));
+  if (const std::string why = text_problem(n.Scalar()); !why.empty())
+    fail(n.Mark(), full(key.name), "expected one line of printable UTF-8 text, got " + why);
   x = n.Scalar();
 }
 
@@ -157,6 +159,8 @@ void Parser::operator()(const Key& key, std::vector<ScenarioTest>& v) {
   for (auto it = n.begin(); it != n.end(); ++it) {
     ScenarioTest t;
     t.name = it->first.Scalar();
+    if (const std::string why = text_problem(t.name); !why.empty())
+      fail(it->first.Mark(), full(key.name), "a test name must be one line of printable UTF-8 text, got " + why);
     const std::string k = full(key.name) + "." + t.name;
     if (!it->second.IsMap()) fail(it->second.Mark(), k, "expected a mapping with start and target");
     Parser sub(it->second, k, ctx_);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +37,33 @@ std::string range_text(const Range& r) {
   if (r.lo > -kInf) return std::string(r.lo_open ? "> " : ">= ") + fmt_num(r.lo);
   if (r.hi < kInf) return std::string(r.hi_open ? "< " : "<= ") + fmt_num(r.hi);
   return "finite";
+}
+
+std::string text_problem(const std::string& s) {
+  char hex[16];
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    const std::size_t n = b < 0x80 ? 1 : (b & 0xE0) == 0xC0 ? 2 : (b & 0xF0) == 0xE0 ? 3 : (b & 0xF8) == 0xF0 ? 4 : 0;
+    std::uint32_t c = n == 1 ? b : n == 2 ? (b & 0x1F) : n == 3 ? (b & 0x0F) : (b & 0x07);
+    bool ok = n > 0 && i + n <= s.size();
+    for (std::size_t k = 1; ok && k < n; ++k) {
+      const auto t = static_cast<unsigned char>(s[i + k]);
+      ok = (t & 0xC0) == 0x80;
+      c = (c << 6) | (t & 0x3F);
+    }
+    // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8 either.
+    static const std::uint32_t kMin[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (!ok || c < kMin[n] || (c >= 0xD800 && c <= 0xDFFF) || c > 0x10FFFF) {
+      std::snprintf(hex, sizeof hex, "0x%02X", b);
+      return "not UTF-8 (byte " + std::string(hex) + " at " + std::to_string(i) + ")";
+    }
+    if (c < 0x20 || (c >= 0x7F && c <= 0x9F) || c == 0x2028 || c == 0x2029) {
+      std::snprintf(hex, sizeof hex, "U+%04X", static_cast<unsigned>(c));
+      return "a control character or line break (" + std::string(hex) + " at byte " + std::to_string(i) + ")";
+    }
+    i += n;
+  }
+  return "";
 }
 
 bool in_range(double x, const Range& r) {

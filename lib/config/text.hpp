@@ -18,6 +18,10 @@ std::string fmt_num(double x);
 std::string shortest(double x);
 
 std::string range_text(const Range& r);  // "in [0, 1]", "> 0", "finite"
+// Why `s` cannot be a name in a config (one line of printable UTF-8, as a dump writes and reads
+// it back), or "" where it can: invalid UTF-8, a control character (C0, DEL, C1) or one of
+// YAML 1.1's line breaks (U+2028, U+2029).
+std::string text_problem(const std::string& s);
 bool in_range(double x, const Range& r);
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
