@@ -296,8 +296,9 @@ TEST_F(H5Test, ReadsFormatOneFiles) {
 // HDF5 1.10 walks a global heap's objects by their sizes, unchecked. In h5_format1_eval.h5 the
 // one heap (byte 384, 4096 bytes) starts with object 1 (header at 400, 3454 bytes) and ends
 // with its free space (object 0, header at 4448, 32 bytes). A free space of size 0 never moves
-// the walk on: HDF5 hangs in H5Aread for good (a fuzzer's find, `huauv report`). Object 1 at
-// 5000 bytes overruns the heap, and H5HG_read would copy from past it. Both are refused.
+// the walk on: HDF5 hangs in H5Aread for good (a fuzzer's find, `huauv report`): the driver
+// refuses the heap's read. Object 1 at 5000 bytes overruns the heap, and H5HG_read would copy
+// from past it: the header check refuses the root's attribute that points into it.
 TEST_F(H5Test, FormatOneHeapsThatHdf5WouldMisreadAreRefused) {
   const std::string src = std::string(HUAUV_SOURCE_DIR) + "/tests/data/h5_format1_eval.h5";
   const std::string bytes = slurp(src);
@@ -321,8 +322,13 @@ TEST_F(H5Test, FormatOneHeapsThatHdf5WouldMisreadAreRefused) {
     H5Reader rd(p);  // the heap is read with the first string
     EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
     const std::string e = bad_file_error([&] { rd.get_attr_string("/", "kind"); });
-    EXPECT_NE(e.find("cannot read " + p), std::string::npos) << at << ": " << e;
-    EXPECT_NE(e.find("kind"), std::string::npos) << at << ": " << e;
+    if (at == 4456) {
+      EXPECT_NE(e.find("cannot read " + p), std::string::npos) << at << ": " << e;
+      EXPECT_NE(e.find("kind"), std::string::npos) << at << ": " << e;
+    } else {
+      EXPECT_NE(e.find(p + ": /: corrupt object header (attribute's variable-length value past its global heap)"),
+                std::string::npos) << at << ": " << e;
+    }
   }
 }
 

@@ -67,8 +67,32 @@ Sizes superblock(const FileBytes& f) {
   return {};
 }
 
-// Why a message would be decoded past its end, or "" where it fits.
-std::string attribute_overrun(const unsigned char* b, std::uint64_t n, unsigned length_size) {
+// The size of object `idx` of the global heap collection at `addr`; -1 where the collection
+// holds no such object (HDF5 1.10 only asserts it, and reads a wild pointer in a release build),
+// -2 where the object runs past the collection.
+std::int64_t heap_object_size(const FileBytes& f, const Sizes& s, std::uint64_t addr, std::uint64_t idx) {
+  const unsigned L = s.length;
+  if (idx == 0 || addr > f.eof) return -1;
+  const auto head = f.read(s.base + addr, 8 + L);
+  if (std::memcmp(head.data(), "GCOL", 4) != 0 || head[4] != 1) return -1;
+  const std::uint64_t size = le(head.data() + 8, L);
+  if (size > f.eof - std::min(f.eof, s.base + addr)) return -1;
+  const auto heap = f.read(s.base + addr, size);
+  for (std::uint64_t p = 8 + L; p + 8 + L <= size;) {
+    const std::uint64_t id = le(&heap[p], 2), obj = le(&heap[p + 8], L);
+    if (id == 0) break;  // the free space: the last object
+    if (id == idx) return obj > size - p - 8 - L ? -2 : static_cast<std::int64_t>(obj);
+    if (obj > size) break;
+    p += 8 + L + pad8(obj);
+  }
+  return -1;
+}
+
+// Why a message would be decoded past its end, or "" where it fits. A variable-length value's
+// elements (length, heap collection, object index) must name objects of their heap at least
+// that long.
+std::string attribute_overrun(const unsigned char* b, std::uint64_t n, const FileBytes& f, const Sizes& sz) {
+  const unsigned length_size = sz.length;
   if (n < 8) return "attribute message shorter than its header";
   const unsigned version = b[0];
   if (version < 1 || version > 3) return "";  // HDF5 refuses the version itself
@@ -104,6 +128,18 @@ std::string attribute_overrun(const unsigned char* b, std::uint64_t n, unsigned 
   }
   if (elem != 0 && points > n / elem) return "attribute value past its message";
   if (data_at + elem * points > n) return "attribute value past its message";
+  const unsigned cls = b[dt_at] & 0x0F;
+  if (cls == 9 && elem == 4 + sz.addr + 4 && points <= 4096) {  // variable-length: heap IDs
+    for (std::uint64_t i = 0; i < points; ++i) {
+      const unsigned char* e = b + data_at + i * elem;
+      const std::uint64_t len = le(e, 4);
+      if (len == 0) continue;  // empty: HDF5 reads no heap object
+      const std::int64_t have = heap_object_size(f, sz, le(e + 4, sz.addr), le(e + 4 + sz.addr, 4));
+      if (have == -1) return "attribute's variable-length value not in its global heap";
+      if (have == -2) return "attribute's variable-length value past its global heap";
+      if (static_cast<std::uint64_t>(have) < len) return "attribute's variable-length value longer than its heap object";
+    }
+  }
   return "";
 }
 
@@ -172,7 +208,7 @@ std::string header_overrun(int fd, std::uint64_t header_addr) {
       if (flags & 0x02) {
         // shared: the message holds a reference, not the value
       } else if (type == 0x000C) {
-        why = attribute_overrun(m, size, s.length);
+        why = attribute_overrun(m, size, f, s);
       } else if (type == 0x0004 || type == 0x0005) {
         why = fill_overrun(type, m, size);
       } else if (type == 0x0008) {
