@@ -78,11 +78,11 @@ const std::vector<Find> kFinds = {
     {"h5", "attr_value_past_header",
      "eval/e.h5: /: corrupt object header (attribute's name, datatype and dataspace past its message)"},
     // Found by fuzz_h5 after 2,553 executions of the next campaign and 3,818 of the one after:
-    // format-1 files whose string attributes made HDF5 1.10 fault (a copy from address 0; a
-    // global heap read at a wild address: H5HG_read, for an object index the heap lacks). A
-    // format-1 file is now read whole in a child process first, and refused where the child
-    // dies; a string attribute's heap object is checked with its header.
-    {"h5", "heap_object_null", "eval/e.h5: damaged: HDF5 died reading it (signal 11) (a format-1 file, without checksums)"},
+    // format-1 files whose root header sent HDF5 1.10 to a wild pointer: a link info message
+    // whose fractal heap address holds no heap (H5F__accum_read, from H5G__obj_get_linfo); a
+    // string attribute whose heap ID names an object its global heap lacks (H5HG_read). Both
+    // are checked with the header, before any lookup in the group.
+    {"h5", "link_info_wild", "eval/e.h5: /: corrupt object header (link info names no fractal heap at its address)"},
     {"h5", "heap_read_wild", "eval/e.h5: /: corrupt object header (attribute's variable-length value not in its global heap)"},
 };
 

@@ -320,12 +320,13 @@ TEST_F(H5Test, FormatOneHeapsThatHdf5WouldMisreadAreRefused) {
     const std::string p = file("heap" + std::to_string(n++) + ".h5");
     std::ofstream(p, std::ios::binary) << damaged;
     H5Reader rd(p);  // the heap is read with the first string
-    EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
-    const std::string e = bad_file_error([&] { rd.get_attr_string("/", "kind"); });
     if (at == 4456) {
+      EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
+      const std::string e = bad_file_error([&] { rd.get_attr_string("/", "kind"); });
       EXPECT_NE(e.find("cannot read " + p), std::string::npos) << at << ": " << e;
       EXPECT_NE(e.find("kind"), std::string::npos) << at << ": " << e;
-    } else {
+    } else {  // the root's header, checked before the first lookup in it
+      const std::string e = bad_file_error([&] { rd.read_i64("/eval/steps"); });
       EXPECT_NE(e.find(p + ": /: corrupt object header (attribute's variable-length value past its global heap)"),
                 std::string::npos) << at << ": " << e;
     }

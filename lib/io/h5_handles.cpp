@@ -136,9 +136,23 @@ std::string join(const std::string& group, const std::string& name) {
   return group == "/" ? "/" + name : group + "/" + name;
 }
 
+namespace {
+std::string file_name(hid_t id) {
+  const ssize_t n = H5Fget_name(id, nullptr, 0);
+  if (n <= 0) return "?";
+  std::string s(static_cast<size_t>(n) + 1, '\0');
+  H5Fget_name(id, s.data(), s.size());
+  s.resize(static_cast<size_t>(n));
+  return s;
+}
+}  // namespace
+
 bool path_exists(hid_t fid, const std::string& p) {
   std::string path = norm_path(p);
   if (path == "/") return true;
+  // A lookup reads the group's links: each group's header is checked before one looks in it.
+  const std::string file = file_name(fid);
+  if (!check_object_header(fid, "/", file, "/")) return false;
   size_t pos = 1;
   while (true) {
     size_t j = path.find('/', pos);
@@ -146,6 +160,7 @@ bool path_exists(hid_t fid, const std::string& p) {
     htri_t e = H5Lexists(fid, prefix.c_str(), H5P_DEFAULT);
     if (e <= 0) return false;
     if (j == std::string::npos) break;
+    if (!check_object_header(fid, prefix.c_str(), file, prefix)) return false;
     // intermediate component must be a group to descend
     Obj o(H5Oopen(fid, prefix.c_str(), H5P_DEFAULT));
     if (!o.ok() || H5Iget_type(o.get()) != H5I_GROUP) {

@@ -5,6 +5,8 @@
 // copies (datatype size x dataspace points) bytes of value (H5O_attr_decode), a fill value and a
 // compact layout copy their stated sizes. A damaged size reads past the message, and past the
 // heap block that holds it: fuzz_h5 found the attribute's (tests/data/fuzz/h5/attr_value_past_header).
+// It also follows a string attribute's global heap ID and a link info message's addresses
+// without checking them (heap_read_wild, heap_object_null).
 // Before an object is opened, its header is read here from the file and every such message is
 // checked against the message's own length (the format: HDF5 File Format Specification 2.0,
 // IV.A.1.a and IV.A.2). Version-2 headers ("OHDR") are checksummed and left to HDF5.
@@ -143,6 +145,29 @@ std::string attribute_overrun(const unsigned char* b, std::uint64_t n, const Fil
   return "";
 }
 
+// A link info message (new-style groups, which format 1 has too: creation order is tracked)
+// names a fractal heap and one or two v2 B-trees of the group's dense links. Their headers are
+// checksummed, but HDF5 1.10 first reads them from wherever the address points: a damaged
+// address made its metadata accumulator copy from a wild pointer (H5F__accum_read, from
+// H5G__obj_get_linfo). Each address must be undefined or hold its structure's signature.
+std::string link_info_problem(const unsigned char* b, std::uint64_t n, const FileBytes& f, const Sizes& sz) {
+  if (n < 2 || b[0] != 0) return "";  // HDF5 refuses other versions
+  const unsigned flags = b[1];
+  std::uint64_t at = 2 + ((flags & 1) ? 8 : 0);
+  const unsigned count = (flags & 2) ? 3 : 2;
+  if (at + std::uint64_t{count} * sz.addr > n) return "link info past its message";
+  const char* sig[3] = {"FRHP", "BTHD", "BTHD"};
+  for (unsigned i = 0; i < count; ++i, at += sz.addr) {
+    bool undefined = true;
+    for (unsigned k = 0; k < sz.addr; ++k) undefined = undefined && b[at + k] == 0xFF;
+    if (undefined) continue;
+    const std::uint64_t addr = le(b + at, sz.addr);
+    if (addr > f.eof || f.eof - addr < 16 || std::memcmp(f.read(sz.base + addr, 4).data(), sig[i], 4) != 0)
+      return "link info names no " + std::string(i == 0 ? "fractal heap" : "v2 B-tree") + " at its address";
+  }
+  return "";
+}
+
 std::string fill_overrun(unsigned type, const unsigned char* b, std::uint64_t n) {
   if (type == 0x0004) {  // old fill value: size, value
     if (n < 4) return "fill value message shorter than its header";
@@ -209,6 +234,8 @@ std::string header_overrun(int fd, std::uint64_t header_addr) {
         // shared: the message holds a reference, not the value
       } else if (type == 0x000C) {
         why = attribute_overrun(m, size, f, s);
+      } else if (type == 0x0002) {
+        why = link_info_problem(m, size, f, s);
       } else if (type == 0x0004 || type == 0x0005) {
         why = fill_overrun(type, m, size);
       } else if (type == 0x0008) {

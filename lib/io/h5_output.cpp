@@ -10,7 +10,6 @@
 #include "io/atomic_file.hpp"
 #include "io/h5_attributes.hpp"
 #include "io/h5_file_state.hpp"
-#include "io/h5_isolated_read.hpp"
 
 namespace fs = std::filesystem;
 
@@ -120,8 +119,6 @@ H5Output H5Output::open_append(const std::string& path) {
   f.create_mode = false;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError("cannot open " + path + " for append: no such file");
-  if (const std::string why = detail::isolated_read_problem(path); !why.empty())
-    throw IoError("cannot open " + path + " for append: damaged: " + why + " (a format-1 file, without checksums)");
   Plist fapl = file_access_plist(f);
   f.fid = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get());
   if (f.fid < 0) fail("cannot open " + path + " for append");

@@ -4,7 +4,6 @@
 #include "io/h5_attributes.hpp"
 #include "io/h5_guarded_driver.hpp"
 #include "io/h5_header_check.hpp"
-#include "io/h5_isolated_read.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,8 +15,6 @@ H5Reader::H5Reader(const std::string& path) : path_(path) {
   reading([&] {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw IoError("cannot open " + path + ": no such file");
-    if (const std::string why = isolated_read_problem(path); !why.empty())
-      throw IoError("cannot read " + path + ": damaged: " + why + " (a format-1 file, without checksums)");
     // The guarded driver reads as sec2 does, and refuses global heaps HDF5 would hang on.
     hid_t driver = -1;
     Plist fapl(guarded_fapl(nullptr, &driver));
