@@ -254,6 +254,10 @@ bool check_object_header(hid_t loc, const char* name, const std::string& file, c
   H5O_info_t info;
   if (H5Oget_info_by_name2(loc, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return false;
   Hid<H5Fclose> fid(H5Iget_file_id(loc));
+  // A file open for writing has headers in HDF5's cache that the disk does not hold yet, and is
+  // one huauv is writing: only files opened to read are checked.
+  unsigned intent = 0;
+  if (fid.ok() && H5Fget_intent(fid.get(), &intent) >= 0 && (intent & H5F_ACC_RDWR)) return true;
   void* handle = nullptr;
   if (!fid.ok() || H5Fget_vfd_handle(fid.get(), H5P_DEFAULT, &handle) < 0 || !handle) return false;
   const std::string why = header_overrun(*static_cast<int*>(handle), info.addr);

@@ -14,7 +14,8 @@ std::string header_overrun(int fd, std::uint64_t header_addr);
 
 // Throws IoError naming `file` and `obj` where the header of `name` (relative to `loc`) has such
 // a message. False, with HDF5's error stack set, where HDF5 cannot load the header: the caller
-// refuses the object (or skips a dangling link) rather than asking HDF5 to load it again.
+// refuses the object (or skips a dangling link) rather than asking HDF5 to load it again. A file
+// open for writing is not checked (its headers may be in HDF5's cache only).
 bool check_object_header(hid_t loc, const char* name, const std::string& file, const std::string& obj);
 
 }  // namespace huauv::io::detail
