@@ -18,7 +18,6 @@
 namespace fs = std::filesystem;
 using namespace huauv;
 using huauv::test::agent_bytes;
-using huauv::test::expect_same_episodes;
 using huauv::test::run_huauv;
 using huauv::test::tmp_path;
 using huauv::test::train_opts;
@@ -103,19 +102,11 @@ TEST(LrDecayTraining, ChangesTheRunAndResumesIntoTheStraightRun) {
   const ExperimentConfig flat = parse_config(yaml("ddpg", 1.0), "t.yaml");
   const ExperimentConfig decay = parse_config(yaml("ddpg", 0.2), "t.yaml");
   ASSERT_EQ(decay.agent.lr_decay_to, 0.2);
-  std::atomic<bool> no_stop{false}, stop{false};
-  const fs::path f = dir("flat"), straight = dir("straight"), split = dir("split");
+  const fs::path f = dir("flat"), straight = dir("straight");
+  huauv::test::expect_stopped_run_resumes_into_straight(decay, decay, straight, dir("split"), 6, 3);
+  std::atomic<bool> no_stop{false};
   run_training(flat, train_opts(flat, f, 6, false), no_stop);
-  run_training(decay, train_opts(decay, straight, 6, false), no_stop);
   EXPECT_NE(agent_bytes(flat, f), agent_bytes(decay, straight));
-  const TrainResult r1 = run_training(decay, train_opts(decay, split, 6, false), stop, [&](const TrainProgress& p) {
-    if (p.episode == 3) stop = true;
-  });
-  ASSERT_TRUE(r1.interrupted);
-  const TrainResult r2 = run_training(decay, train_opts(decay, split, 6, true), no_stop);
-  EXPECT_EQ(r2.episodes_done, 6);
-  expect_same_episodes(straight, split);
-  EXPECT_EQ(agent_bytes(decay, straight), agent_bytes(decay, split));
 }
 
 TEST(LrDecayConfig, OutOfRangeExitsTwoNamingTheKey) {

@@ -97,17 +97,8 @@ TEST_P(Threads, OneThreadRunResumesOnTwoIntoTheStraightRun) {
   const ExperimentConfig c2 = parse_config(yaml(GetParam(), 2), "t.yaml");
   EXPECT_EQ(dump_config(c1), dump_config(c2));
   EXPECT_EQ(dump_config(c1).find("compute"), std::string::npos);
-  const fs::path straight = dir(GetParam() + "_straight"), split = dir(GetParam() + "_split");
-  std::atomic<bool> no_stop{false}, stop{false};
-  run_training(c1, train_opts(c1, straight, 6, false), no_stop);
-  const TrainResult r1 = run_training(c1, train_opts(c1, split, 6, false), stop, [&](const TrainProgress& p) {
-    if (p.episode == 3) stop = true;
-  });
-  ASSERT_TRUE(r1.interrupted);
-  const TrainResult r2 = run_training(c2, train_opts(c2, split, 6, true), no_stop);
-  EXPECT_EQ(r2.episodes_done, 6);
-  expect_same_episodes(straight, split);
-  EXPECT_EQ(agent_bytes(c1, straight), agent_bytes(c1, split));
+  huauv::test::expect_stopped_run_resumes_into_straight(c1, c2, dir(GetParam() + "_straight"),
+                                                        dir(GetParam() + "_split"), 6, 3);
 }
 
 // What compute.fill_cores does mid-run: 3, 2, 1, 2, 3, ... threads, a new count every episode.

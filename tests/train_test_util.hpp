@@ -1,8 +1,10 @@
-// Shared by the training tests (test_train_resume, test_experiment_diskfull): train options for a
-// run directory, a checkpoint's agent as bytes, and the check that two runs logged the same episodes.
+// Shared by the training tests (test_train_resume, test_experiment_diskfull, ...): train options
+// for a run directory, a checkpoint's agent as bytes, the check that two runs logged the same
+// episodes, and the check that a stopped run resumes into the straight one.
 #pragma once
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -43,6 +45,24 @@ inline void expect_same_episodes(const std::filesystem::path& a, const std::file
     EXPECT_EQ(fa.read_f64("/episodes/" + name), fb.read_f64("/episodes/" + name)) << name;
   }
   EXPECT_EQ(fa.rows("/episodes/return"), fb.rows("/episodes/return"));
+}
+
+// `first` trained for `episodes` in `straight`; in `split`, the same run stopped (as SIGINT
+// would) after episode `stop_after` and resumed with `resumed` (`first` up to what a resume may
+// change). Both log the same episodes and end with the same agent.
+inline void expect_stopped_run_resumes_into_straight(const ExperimentConfig& first, const ExperimentConfig& resumed,
+                                                     const std::filesystem::path& straight,
+                                                     const std::filesystem::path& split, int episodes, int stop_after) {
+  std::atomic<bool> no_stop{false}, stop{false};
+  run_training(first, train_opts(first, straight, episodes, false), no_stop);
+  const TrainResult r1 = run_training(first, train_opts(first, split, episodes, false), stop, [&](const TrainProgress& p) {
+    if (p.episode == stop_after) stop = true;
+  });
+  ASSERT_TRUE(r1.interrupted);
+  const TrainResult r2 = run_training(resumed, train_opts(resumed, split, episodes, true), no_stop);
+  EXPECT_EQ(r2.episodes_done, episodes);
+  expect_same_episodes(straight, split);
+  EXPECT_EQ(agent_bytes(first, straight), agent_bytes(first, split));
 }
 
 }  // namespace huauv::test
