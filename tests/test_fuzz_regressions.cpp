@@ -82,6 +82,10 @@ const std::vector<Find> kFinds = {
     // whose fractal heap address holds no heap (H5F__accum_read, from H5G__obj_get_linfo); a
     // string attribute whose heap ID names an object its global heap lacks (H5HG_read). Both
     // are checked with the header, before any lookup in the group.
+    // Found by fuzz_h5 after 31,386 executions: a format-1 training file whose column claims
+    // 2^43 rows; the reader allocated for them (ASan: out of memory, 64 TiB). Refused now: no
+    // column of huauv's holds more values than its file's bytes deflated at deflate's best.
+    {"h5", "column_larger_than_file", "eval: no huauv eval files found"},
     {"h5", "link_info_wild", "eval/e.h5: /: corrupt object header (link info names no fractal heap at its address)"},
     {"h5", "heap_read_wild", "eval/e.h5: /: corrupt object header (attribute's variable-length value not in its global heap)"},
 };

@@ -420,3 +420,17 @@ TEST_F(H5Test, FormatOneHeadersThatHdf5WouldOverrunAreRefused) {
     EXPECT_NE(e.find(p + ": /c: corrupt object header (" + d.why + ")"), std::string::npos) << d.why << ": " << e;
   }
 }
+
+// A fuzzer's find (tests/data/fuzz/h5/column_larger_than_file, a damaged format-1 training file):
+// /episodes/env_steps claims 8,796,093,022,210 rows in a file of 55,221 bytes, and the reader
+// allocated 64 TiB for them. huauv writes every value of its columns, deflated, and deflate
+// packs at most 1032 bytes into one, so a column that claims more values than that is refused
+// before anything is allocated; the undamaged columns beside it still read.
+TEST_F(H5Test, ColumnClaimingMoreValuesThanTheFileHoldsIsRefused) {
+  const std::string p = std::string(HUAUV_SOURCE_DIR) + "/tests/data/fuzz/h5/column_larger_than_file";
+  H5Reader rd(p);
+  EXPECT_EQ(rd.read_i64("/episodes/episode").size(), 2u);
+  const std::string e = bad_file_error([&] { rd.read_i64("/episodes/env_steps"); });
+  EXPECT_NE(e.find(p + ":/episodes/env_steps claims 8796093022210 x 1 values, more than a file of 55221 bytes can hold (damaged)"), std::string::npos) << e;
+  EXPECT_NE(bad_file_error([&] { rd.rows("/episodes/env_steps"); }).find("can hold (damaged)"), std::string::npos);
+}

@@ -1,4 +1,5 @@
 // H5Reader: read-only access to columns and attributes.
+#include <algorithm>
 #include <filesystem>
 
 #include "io/h5_attributes.hpp"
@@ -73,6 +74,18 @@ DsInfo ds_info(hid_t ds, const std::string& where) {
   if (d.rank == 0) throw IoError(where + " is a scalar dataset, not a column");
   H5Sget_simple_extent_dims(sp.get(), d.dims, nullptr);
   if (d.rank == 1) d.dims[1] = 1;
+  // huauv writes every value of its columns, deflated, and deflate packs at most 1032 bytes into
+  // one: a column that claims more values than that is a damaged dataspace (format 1 has no
+  // checksums), not one to allocate for.
+  constexpr hsize_t kDeflateMaxRatio = 1032;
+  Type t(H5Dget_type(ds));
+  Hid<H5Fclose> f(H5Iget_file_id(ds));
+  hsize_t bytes = 0;
+  const hsize_t es = t.ok() ? std::max<hsize_t>(H5Tget_size(t.get()), 1) : 1;
+  if (f.ok() && H5Fget_filesize(f.get(), &bytes) >= 0 && d.dims[1] > 0 &&
+      d.dims[0] > bytes * kDeflateMaxRatio / es / d.dims[1])
+    throw IoError(where + " claims " + std::to_string(d.dims[0]) + " x " + std::to_string(d.dims[1]) +
+                  " values, more than a file of " + std::to_string(bytes) + " bytes can hold (damaged)");
   return d;
 }
 
