@@ -69,8 +69,14 @@ const std::vector<Find> kFinds = {
     // space of size 0; HDF5 1.10 walked it for good (huauv report hung, SIGTERM or not).
     {"h5", "global_heap_hang", "eval/e.h5: attribute 'kind' of / (HDF5: driver read request failed"},
     // Found by fuzz_h5 after 2,391 executions: an object header whose size asks HDF5 for 8 TiB.
-    // HDF5 reports the failed malloc; ASan aborted on it (fuzz/harness.cpp sets its options).
-    {"h5", "header_size_8tib", "eval/e.h5: cannot open / (HDF5: memory allocation failed"},
+    // HDF5 reported the failed malloc; ASan aborted on it (fuzz/harness.cpp sets its options).
+    // Since the header sizes are checked before HDF5 allocates for them (continuation_4gib):
+    {"h5", "header_size_8tib", "eval/e.h5: /: corrupt object header (object header continuation past the end of the file)"},
+    // Found by fuzz_h5 after 31,386 executions and 20 s of the next campaign: a format-1 root
+    // header's continuation (its message size damaged to 0, which HDF5 ignores) of 4 GiB at an
+    // address past the file; HDF5 allocated the 4 GiB before reading (libFuzzer: out of memory).
+    // Every chunk of a header is checked against the file before HDF5 loads it.
+    {"h5", "continuation_4gib", "eval/e.h5: /: corrupt object header (object header continuation past the end of the file)"},
     // Found by fuzz_h5 after 14,258 executions (7,134 of its campaign): a format-1 file whose
     // version-1 root header (no checksum) holds an attribute whose dataspace is 64,008 bytes long
     // in a 64-byte message; HDF5 1.10 copied the value from past the header's heap block (ASan:

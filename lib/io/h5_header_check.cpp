@@ -200,6 +200,81 @@ std::string layout_overrun(const unsigned char* b, std::uint64_t n) {
 
 }  // namespace
 
+std::string header_size_problem(int fd, std::uint64_t header_addr) {
+  struct stat st {};
+  if (fd < 0 || ::fstat(fd, &st) != 0) return "";
+  FileBytes f{fd, static_cast<std::uint64_t>(st.st_size)};
+  const Sizes s = superblock(f);
+  if (!s.ok) return "";
+  const auto room = [&](std::uint64_t addr) { return f.eof - std::min(f.eof, s.base + addr); };
+  if (header_addr > f.eof) return "object header past the end of the file";
+  const auto b = f.read(s.base + header_addr, 32);
+  // Each chunk: where its messages start and end, and the width of a message's header.
+  struct Chunk {
+    std::uint64_t addr, size;
+  };
+  std::vector<Chunk> todo;
+  unsigned version = 0, msg_head = 8;
+  bool order = false;
+  if (b[0] == 1) {
+    version = 1;
+    todo.push_back({header_addr + 16, le(&b[8], 4)});
+  } else if (std::memcmp(b.data(), "OHDR", 4) == 0 && b[4] == 2) {
+    version = 2;
+    const unsigned flags = b[5];
+    order = flags & 0x04;
+    msg_head = order ? 6 : 4;
+    const std::size_t at = 6 + ((flags & 0x20) ? 16 : 0) + ((flags & 0x10) ? 4 : 0);
+    const unsigned w = 1u << (flags & 3);
+    todo.push_back({header_addr + at + w, le(&b[at], w)});
+  } else {
+    return "";
+  }
+  // HDF5 allocates each chunk at its stated size before reading it: the first chunk and every
+  // continuation must lie inside the file.
+  for (int chunks = 0; !todo.empty() && chunks < 64; ++chunks) {
+    const Chunk c = todo.back();
+    todo.pop_back();
+    if (c.size > room(c.addr)) return "object header larger than the file";
+    const auto chunk = f.read(s.base + c.addr, c.size);
+    std::uint64_t p = version == 2 && chunks > 0 ? 4 : 0;  // "OCHK"
+    const std::uint64_t end = version == 2 ? (c.size >= 4 ? c.size - 4 : 0) : c.size;  // v2: checksum
+    while (p + msg_head <= end) {
+      const unsigned type = version == 1 ? static_cast<unsigned>(le(&chunk[p], 2)) : chunk[p];
+      const std::uint64_t size = version == 1 ? le(&chunk[p + 2], 2) : le(&chunk[p + 1], 2);
+      const std::uint64_t body = p + msg_head;
+      if (body + size > end) break;  // HDF5 refuses it
+      // HDF5 decodes a continuation's address and length whatever size the message states.
+      if (type == 0x10 && body + s.addr + s.length <= end) {
+        const std::uint64_t addr = le(&chunk[body], s.addr), len = le(&chunk[body + s.addr], s.length);
+        if (addr > f.eof || len > room(addr)) return "object header continuation past the end of the file";
+        todo.push_back({addr, len});
+      }
+      p = body + size;
+    }
+  }
+  return "";
+}
+
+std::string root_header_problem(int fd) {
+  struct stat st {};
+  if (fd < 0 || ::fstat(fd, &st) != 0) return "";
+  FileBytes f{fd, static_cast<std::uint64_t>(st.st_size)};
+  const Sizes s = superblock(f);
+  if (!s.ok) return "";
+  const auto b = f.read(s.base, 8 + 64 + 4 * 8);
+  const unsigned version = b[8];
+  // The root's object header address: in the root group's symbol table entry (versions 0 and
+  // 1, after the base, free-space, end-of-file and driver addresses), or after the base,
+  // extension and end-of-file addresses (versions 2 and 3).
+  const std::size_t at = version == 0 ? 24 + 4 * s.addr + s.addr
+                       : version == 1 ? 28 + 4 * s.addr + s.addr
+                       : version <= 3 ? 12 + 3 * s.addr
+                                      : 0;
+  if (at == 0 || at + s.addr > b.size()) return "";
+  return header_size_problem(fd, le(&b[at], s.addr));
+}
+
 std::string header_overrun(int fd, std::uint64_t header_addr) {
   struct stat st {};
   if (fd < 0 || ::fstat(fd, &st) != 0) return "";
@@ -234,13 +309,13 @@ std::string header_overrun(int fd, std::uint64_t header_addr) {
         // shared: the message holds a reference, not the value
       } else if (type == 0x000C) {
         why = attribute_overrun(m, size, f, s);
-      } else if (type == 0x0002) {
-        why = link_info_problem(m, size, f, s);
+      } else if (type == 0x0002) {  // decoded by HDF5 whatever size the message states
+        why = link_info_problem(m, chunk.size() - body, f, s);
       } else if (type == 0x0004 || type == 0x0005) {
         why = fill_overrun(type, m, size);
       } else if (type == 0x0008) {
         why = layout_overrun(m, size);
-      } else if (type == 0x0010 && size >= s.addr + s.length) {
+      } else if (type == 0x0010 && body + s.addr + s.length <= chunk.size()) {  // as above
         todo.push_back({le(m, s.addr), le(m + s.addr, s.length)});
       }
       if (!why.empty()) return why;
@@ -251,16 +326,25 @@ std::string header_overrun(int fd, std::uint64_t header_addr) {
 }
 
 bool check_object_header(hid_t loc, const char* name, const std::string& file, const std::string& obj) {
-  H5O_info_t info;
-  if (H5Oget_info_by_name2(loc, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return false;
   Hid<H5Fclose> fid(H5Iget_file_id(loc));
   // A file open for writing has headers in HDF5's cache that the disk does not hold yet, and is
   // one huauv is writing: only files opened to read are checked.
   unsigned intent = 0;
-  if (fid.ok() && H5Fget_intent(fid.get(), &intent) >= 0 && (intent & H5F_ACC_RDWR)) return true;
+  if (fid.ok() && H5Fget_intent(fid.get(), &intent) >= 0 && (intent & H5F_ACC_RDWR))
+    return H5Oexists_by_name(loc, name, H5P_DEFAULT) > 0;
   void* handle = nullptr;
   if (!fid.ok() || H5Fget_vfd_handle(fid.get(), H5P_DEFAULT, &handle) < 0 || !handle) return false;
-  const std::string why = header_overrun(*static_cast<int*>(handle), info.addr);
+  const int fd = *static_cast<int*>(handle);
+  fid.reset();  // now, not after a failed call below: closing clears HDF5's error stack
+  // HDF5 allocates a header's first chunk at the size the header states before it reads it (a
+  // damaged size asked for 4 GiB): the link gives the address, so the size is checked first.
+  H5L_info_t link;
+  if (std::strcmp(name, "/") != 0 && H5Lget_info(loc, name, &link, H5P_DEFAULT) >= 0 && link.type == H5L_TYPE_HARD)
+    if (const std::string why = header_size_problem(fd, link.u.address); !why.empty())
+      throw IoError(file + ": " + norm_path(obj) + ": corrupt object header (" + why + ")");
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(loc, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return false;
+  const std::string why = header_overrun(fd, info.addr);
   if (!why.empty()) throw IoError(file + ": " + norm_path(obj) + ": corrupt object header (" + why + ")");
   return true;
 }

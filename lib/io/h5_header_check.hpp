@@ -12,6 +12,12 @@ namespace huauv::io::detail {
 // message that HDF5 would decode past its end, or "" where none does (or it is not version 1).
 std::string header_overrun(int fd, std::uint64_t header_addr);
 
+// Why the header of the object at `header_addr` states a first chunk larger than the file (HDF5
+// allocates that much before it reads it), or "".
+std::string header_size_problem(int fd, std::uint64_t header_addr);
+// The same for the root group's header, which HDF5 loads when it opens the file: "" or why.
+std::string root_header_problem(int fd);
+
 // Throws IoError naming `file` and `obj` where the header of `name` (relative to `loc`) has such
 // a message. False, with HDF5's error stack set, where HDF5 cannot load the header: the caller
 // refuses the object (or skips a dangling link) rather than asking HDF5 to load it again. A file

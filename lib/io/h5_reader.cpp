@@ -1,5 +1,8 @@
 // H5Reader: read-only access to columns and attributes.
 #include <algorithm>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "io/h5_attributes.hpp"
@@ -16,6 +19,11 @@ H5Reader::H5Reader(const std::string& path) : path_(path) {
   reading([&] {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw IoError("cannot open " + path + ": no such file");
+    if (const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+      const std::string why = root_header_problem(fd);
+      ::close(fd);
+      if (!why.empty()) throw IoError(path + ": /: corrupt object header (" + why + ")");
+    }
     // The guarded driver reads as sec2 does, and refuses global heaps HDF5 would hang on.
     hid_t driver = -1;
     Plist fapl(guarded_fapl(nullptr, &driver));
