@@ -130,8 +130,15 @@ std::string attribute_overrun(const unsigned char* b, std::uint64_t n, const Fil
   }
   if (elem != 0 && points > n / elem) return "attribute value past its message";
   if (data_at + elem * points > n) return "attribute value past its message";
+  // Sizes the conversions rely on: a variable-length element is a heap ID (its length, the
+  // collection's address, the object's index; a damaged size of 6 made H5A__read copy 16 bytes
+  // out of 6), and huauv's numbers are 1, 2, 4 or 8 bytes wide.
   const unsigned cls = b[dt_at] & 0x0F;
-  if (cls == 9 && elem == 4 + sz.addr + 4 && points <= 4096) {  // variable-length: heap IDs
+  if (cls == 9 && elem != 4 + sz.addr + 4)
+    return "attribute's variable-length datatype of " + std::to_string(elem) + " bytes, not " + std::to_string(8 + sz.addr);
+  if ((cls == 0 && elem != 1 && elem != 2 && elem != 4 && elem != 8) || (cls == 1 && elem != 4 && elem != 8))
+    return "attribute's numeric datatype of " + std::to_string(elem) + " bytes";
+  if (cls == 9 && points <= 4096) {  // variable-length: heap IDs
     for (std::uint64_t i = 0; i < points; ++i) {
       const unsigned char* e = b + data_at + i * elem;
       const std::uint64_t len = le(e, 4);
