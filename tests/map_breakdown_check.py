@@ -49,7 +49,8 @@ def main():
         assert sum(n[c] for c in CAUSES) == failed, row
         if row["file"] == "lee_env2.h5":
             assert n["straight_solved"] == n["straight_pairs"] > 0 and n["detour_solved"] == 0, row
-    for bad in ([agents[0], lee], [lee, os.path.join(GRID, "nav_ddpg_env1_s0.h5")], [lee, os.path.join(work, "missing.h5")]):
+    other = os.path.join(GRID, "nav_ddpg_env1_s0.h5")
+    for bad in ([agents[0], lee], [lee, other], [lee, os.path.join(work, "missing.h5")]):
         r = run(*bad)
         assert r.returncode == 2 and "map_breakdown: " in r.stderr, (bad, r.returncode, r.stderr)
     print("map_breakdown_check: ok")

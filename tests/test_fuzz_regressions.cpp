@@ -71,16 +71,8 @@ const std::vector<Find> kFinds = {
     // Found by fuzz_h5 after 2,391 executions: an object header whose size asks HDF5 for 8 TiB.
     // HDF5 reported the failed malloc; ASan aborted on it (fuzz/harness.cpp sets its options).
     // Since the header sizes are checked before HDF5 allocates for them (continuation_4gib):
-    {"h5", "header_size_8tib", "eval/e.h5: /: corrupt object header (object header continuation past the end of the file)"},
-    // Found by fuzz_h5 after 2,217 executions of its campaign (about 34,700 in all): a format-1 root
-    // header's continuation (its message size damaged to 0, which HDF5 ignores) of 4 GiB at an
-    // address past the file; HDF5 allocated the 4 GiB before reading (libFuzzer: out of memory).
-    // Every chunk of a header is checked against the file before HDF5 loads it.
-    // Found by fuzz_h5 after 8,961 executions of its campaign (about 43,600 in all): a format-1 string
-    // attribute whose variable-length datatype states 6 bytes, not a heap ID's 16; H5A__read
-    // copied 16 (ASan: heap-buffer-overflow). The element sizes of attributes are checked.
-    {"h5", "vlen_size_6", "eval/e.h5: /: corrupt object header (attribute's variable-length datatype of 6 bytes, not 16)"},
-    {"h5", "continuation_4gib", "eval/e.h5: /: corrupt object header (object header continuation past the end of the file)"},
+    {"h5", "header_size_8tib",
+     "eval/e.h5: /: corrupt object header (object header continuation past the end of the file)"},
     // Found by fuzz_h5 after 14,258 executions (7,134 of its campaign): a format-1 file whose
     // version-1 root header (no checksum) holds an attribute whose dataspace is 64,008 bytes long
     // in a 64-byte message; HDF5 1.10 copied the value from past the header's heap block (ASan:
@@ -92,13 +84,25 @@ const std::vector<Find> kFinds = {
     // whose fractal heap address holds no heap (H5F__accum_read, from H5G__obj_get_linfo); a
     // string attribute whose heap ID names an object its global heap lacks (H5HG_read). Both
     // are checked with the header, before any lookup in the group.
-    // Found by fuzz_h5 after 10,757 executions of its campaign (about 32,400 in all): a format-1
-    // training file whose column claims
-    // 2^43 rows; the reader allocated for them (ASan: out of memory, 64 TiB). Refused now: no
-    // column of huauv's holds more values than its file's bytes deflated at deflate's best.
-    {"h5", "column_larger_than_file", "eval: no huauv eval files found"},
     {"h5", "link_info_wild", "eval/e.h5: /: corrupt object header (link info names no fractal heap at its address)"},
-    {"h5", "heap_read_wild", "eval/e.h5: /: corrupt object header (attribute's variable-length value not in its global heap)"},
+    {"h5", "heap_read_wild",
+     "eval/e.h5: /: corrupt object header (attribute's variable-length value not in its global heap)"},
+    // Found by fuzz_h5 after 10,757 executions of its campaign (about 32,400 in all): a format-1
+    // training file whose column claims 2^43 rows; the reader allocated for them (ASan: out of
+    // memory, 64 TiB). Refused now: no column of huauv's holds more values than its file's bytes
+    // deflated at deflate's best. (The harness then reports the report's refusal.)
+    {"h5", "column_larger_than_file", "eval: no huauv eval files found"},
+    // Found by fuzz_h5 after 2,217 executions of its campaign (about 34,700 in all): a format-1
+    // root header's continuation (its message size damaged to 0, which HDF5 ignores) of 4 GiB at
+    // an address past the file; HDF5 allocated the 4 GiB before reading (libFuzzer: out of
+    // memory). Every chunk of a header is checked against the file before HDF5 loads it.
+    {"h5", "continuation_4gib",
+     "eval/e.h5: /: corrupt object header (object header continuation past the end of the file)"},
+    // Found by fuzz_h5 after 8,961 executions of its campaign (about 43,600 in all): a format-1
+    // string attribute whose variable-length datatype states 6 bytes, not a heap ID's 16;
+    // H5A__read copied 16 (ASan: heap-buffer-overflow). The element sizes of attributes are checked.
+    {"h5", "vlen_size_6",
+     "eval/e.h5: /: corrupt object header (attribute's variable-length datatype of 6 bytes, not 16)"},
 };
 
 }  // namespace

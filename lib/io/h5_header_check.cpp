@@ -135,7 +135,8 @@ std::string attribute_overrun(const unsigned char* b, std::uint64_t n, const Fil
   // out of 6), and huauv's numbers are 1, 2, 4 or 8 bytes wide.
   const unsigned cls = b[dt_at] & 0x0F;
   if (cls == 9 && elem != 4 + sz.addr + 4)
-    return "attribute's variable-length datatype of " + std::to_string(elem) + " bytes, not " + std::to_string(8 + sz.addr);
+    return "attribute's variable-length datatype of " + std::to_string(elem) + " bytes, not " +
+           std::to_string(8 + sz.addr);
   if ((cls == 0 && elem != 1 && elem != 2 && elem != 4 && elem != 8) || (cls == 1 && elem != 4 && elem != 8))
     return "attribute's numeric datatype of " + std::to_string(elem) + " bytes";
   if (cls == 9 && points <= 4096) {  // variable-length: heap IDs
@@ -146,7 +147,8 @@ std::string attribute_overrun(const unsigned char* b, std::uint64_t n, const Fil
       const std::int64_t have = heap_object_size(f, sz, le(e + 4, sz.addr), le(e + 4 + sz.addr, 4));
       if (have == -1) return "attribute's variable-length value not in its global heap";
       if (have == -2) return "attribute's variable-length value past its global heap";
-      if (static_cast<std::uint64_t>(have) < len) return "attribute's variable-length value longer than its heap object";
+      if (static_cast<std::uint64_t>(have) < len)
+        return "attribute's variable-length value longer than its heap object";
     }
   }
   return "";

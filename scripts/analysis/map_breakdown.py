@@ -72,7 +72,8 @@ def main():
         table = [r for g in a.grids for r in rows(lee, psm.read_grid(g))]
     except psm.InputError as e:
         sys.exit(print(f"map_breakdown: {e}", file=sys.stderr) or 2)
-    print("| file | direction | straight pairs solved | detours solved | failed trials: " + " / ".join(CAUSES.values()) + " |")
+    print("| file | direction | straight pairs solved | detours solved | failed trials: "
+          + " / ".join(CAUSES.values()) + " |")
     print("|---|---|---|---|---|")
     for r in table:
         print(f"| {r['file']} | {r['direction']} | {r['straight_solved']} of {r['straight_pairs']} | "
