@@ -217,7 +217,7 @@ std::string header_size_problem(int fd, std::uint64_t header_addr) {
   if (!s.ok) return "";
   const auto room = [&](std::uint64_t addr) { return f.eof - std::min(f.eof, s.base + addr); };
   if (header_addr > f.eof) return "object header past the end of the file";
-  const auto b = f.read(s.base + header_addr, 32);
+  const auto b = f.read(s.base + header_addr, 40);  // a version-2 prefix is at most 34 bytes
   // Each chunk: where its messages start and end, and the width of a message's header.
   struct Chunk {
     std::uint64_t addr, size;
@@ -246,8 +246,11 @@ std::string header_size_problem(int fd, std::uint64_t header_addr) {
     todo.pop_back();
     if (c.size > room(c.addr)) return "object header larger than the file";
     const auto chunk = f.read(s.base + c.addr, c.size);
-    std::uint64_t p = version == 2 && chunks > 0 ? 4 : 0;  // "OCHK"
-    const std::uint64_t end = version == 2 ? (c.size >= 4 ? c.size - 4 : 0) : c.size;  // v2: checksum
+    // Version 2: a continuation chunk starts with "OCHK" and its length counts its checksum;
+    // chunk 0's size counts only its messages.
+    const bool ochk = version == 2 && chunks > 0;
+    std::uint64_t p = ochk ? 4 : 0;
+    const std::uint64_t end = ochk ? (c.size >= 4 ? c.size - 4 : 0) : c.size;
     while (p + msg_head <= end) {
       const unsigned type = version == 1 ? static_cast<unsigned>(le(&chunk[p], 2)) : chunk[p];
       const std::uint64_t size = version == 1 ? le(&chunk[p + 2], 2) : le(&chunk[p + 1], 2);
