@@ -122,10 +122,11 @@ add_test(NAME plot_success_map_check
 # run dirs (seed_sweep.sh and workflow layouts) and a tiny trained policy file, and
 # scripts/analysis/checkpoint_spread.py's spreads and final-checkpoint ranks over a committed-style CSV and a run dir, against numbers
 # worked by hand; a policy's grid against its checkpoint's (huauv eval); refusals (exit 2).
-# scripts/analysis/map_breakdown.py on the committed env-2 maps: its straight and detour counts
-# add up to each file's solved pairs, its causes to the failed trials; bad inputs exit 2.
+# scripts/analysis/map_breakdown.py on env-2 maps it flies (Lee, two shipped navigators): its
+# straight and detour counts add up to each file's solved pairs, its causes to the failed
+# trials; bad inputs exit 2.
 add_test(NAME map_breakdown_check
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/map_breakdown_check.py ${CMAKE_BINARY_DIR}/map_breakdown_check)
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/map_breakdown_check.py ${CMAKE_BINARY_DIR}/map_breakdown_check $<TARGET_FILE:huauv>)
 set_tests_properties(map_breakdown_check PROPERTIES TIMEOUT 60)
 
 add_test(NAME agent_maps_check
