@@ -103,6 +103,11 @@ const std::vector<Find> kFinds = {
     // H5A__read copied 16 (ASan: heap-buffer-overflow). The element sizes of attributes are checked.
     {"h5", "vlen_size_6",
      "eval/e.h5: /: corrupt object header (attribute's variable-length datatype of 6 bytes, not 16)"},
+    // Found by fuzz_h5 after 6,693 executions of its campaign (about 50,300 in all): a format-1
+    // string attribute whose base type, a 1-byte integer, states a size of 1,128,726,529 bytes;
+    // HDF5 took 3.3 GB and 8 s converting its 3 characters (libFuzzer: RSS over 4 GB). Number
+    // types, and a string's base type, must be 1, 2, 4 or 8 bytes with their bits inside them.
+    {"h5", "vlen_base_size", "eval/e.h5: /: corrupt object header (attribute's number datatype of 1128726529 bytes)"},
 };
 
 }  // namespace

@@ -90,6 +90,19 @@ std::int64_t heap_object_size(const FileBytes& f, const Sizes& s, std::uint64_t 
   return -1;
 }
 
+// Why a number datatype (fixed or floating point) at `t`, `n` bytes long, is not one huauv
+// writes (1, 2, 4 or 8 bytes, its bits inside them), or "": HDF5 1.10 converts by the stated
+// size, bit offset and precision (a string's base type of 1.1 GB made it take 3.3 GB).
+std::string number_type_problem(const unsigned char* t, std::uint64_t n) {
+  const unsigned cls = t[0] & 0x0F;
+  if (cls != 0 && cls != 1) return "";
+  if (n < 12) return "datatype shorter than its properties";
+  const std::uint64_t size = le(t + 4, 4), offset = le(t + 8, 2), precision = le(t + 10, 2);
+  if (size != 1 && size != 2 && size != 4 && size != 8) return "number datatype of " + std::to_string(size) + " bytes";
+  if (precision == 0 || offset + precision > 8 * size) return "datatype's bits outside its size";
+  return "";
+}
+
 // Why a message would be decoded past its end, or "" where it fits. A variable-length value's
 // elements (length, heap collection, object index) must name objects of their heap at least
 // that long.
@@ -139,6 +152,11 @@ std::string attribute_overrun(const unsigned char* b, std::uint64_t n, const Fil
            std::to_string(8 + sz.addr);
   if ((cls == 0 && elem != 1 && elem != 2 && elem != 4 && elem != 8) || (cls == 1 && elem != 4 && elem != 8))
     return "attribute's numeric datatype of " + std::to_string(elem) + " bytes";
+  // The number itself, or a variable-length value's base type (after its 8-byte header).
+  if (const std::string why = cls == 9 && dt >= 16 ? number_type_problem(b + dt_at + 8, dt - 8)
+                                                   : number_type_problem(b + dt_at, dt);
+      !why.empty())
+    return "attribute's " + why;
   if (cls == 9 && points <= 4096) {  // variable-length: heap IDs
     for (std::uint64_t i = 0; i < points; ++i) {
       const unsigned char* e = b + data_at + i * elem;
