@@ -95,9 +95,10 @@ const std::vector<Find> kFinds = {
     // Found by fuzz_h5 after 2,217 executions of its campaign (about 34,700 in all): a format-1
     // root header's continuation (its message size damaged to 0, which HDF5 ignores) of 4 GiB at
     // an address past the file; HDF5 allocated the 4 GiB before reading (libFuzzer: out of
-    // memory). Every chunk of a header is checked against the file before HDF5 loads it.
-    {"h5", "continuation_4gib",
-     "eval/e.h5: /: corrupt object header (object header continuation past the end of the file)"},
+    // memory). Every chunk of a header is checked against the file before HDF5 loads it; since
+    // every message of a version-1 header is checked, the walk stops earlier, at a message whose
+    // flags HDF5 1.10 would take for a shared message's.
+    {"h5", "continuation_4gib", "eval/e.h5: /: corrupt object header (message flags 16 (shared or unknown))"},
     // Found by fuzz_h5 after 8,961 executions of its campaign (about 43,600 in all): a format-1
     // string attribute whose variable-length datatype states 6 bytes, not a heap ID's 16;
     // H5A__read copied 16 (ASan: heap-buffer-overflow). The element sizes of attributes are checked.

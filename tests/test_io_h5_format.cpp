@@ -319,17 +319,53 @@ TEST_F(H5Test, FormatOneHeapsThatHdf5WouldMisreadAreRefused) {
     std::memcpy(damaged.data() + at, &value, 8);
     const std::string p = file("heap" + std::to_string(n++) + ".h5");
     std::ofstream(p, std::ios::binary) << damaged;
-    H5Reader rd(p);  // the heap is read with the first string
     if (at == 4456) {
+      H5Reader rd(p);  // the heap is read with the first string
       EXPECT_EQ(rd.read_i64("/eval/steps"), (std::vector<std::int64_t>{99, 99, 99}));
       const std::string e = bad_file_error([&] { rd.get_attr_string("/", "kind"); });
       EXPECT_NE(e.find("cannot read " + p), std::string::npos) << at << ": " << e;
       EXPECT_NE(e.find("kind"), std::string::npos) << at << ": " << e;
-    } else {  // the root's header, checked before the first lookup in it
-      const std::string e = bad_file_error([&] { rd.read_i64("/eval/steps"); });
+    } else {  // the root's header, checked when the file opens
+      const std::string e = bad_file_error([&] { H5Reader(p).read_i64("/eval/steps"); });
       EXPECT_NE(e.find(p + ": /: corrupt object header (attribute's variable-length value past its global heap)"),
                 std::string::npos) << at << ": " << e;
     }
+  }
+}
+
+// A version-1 header is read only if every message in it is one huauv writes, in a form huauv
+// writes: the damage HDF5 1.10 would decode unchecked is refused by name. The root header of a
+// format-1 eval file (superblock 0: its address at byte 64) holds two continuations, group info,
+// link info and two attributes; each damage below is one field of the first attribute's message.
+TEST_F(H5Test, FormatOneMessagesOutsideWhatHuauvWritesAreRefused) {
+  const std::string bytes = slurp(std::string(HUAUV_SOURCE_DIR) + "/tests/data/h5_format1_eval.h5");
+  ASSERT_EQ(bytes[8], 0);  // superblock version 0, 8-byte addresses and lengths
+  std::uint64_t root = 0;
+  std::memcpy(&root, bytes.data() + 64, 8);
+  ASSERT_EQ(bytes[root], 1);  // a version-1 header: messages from byte 16, 8-byte message heads
+  std::size_t attr = root + 16;
+  while (static_cast<unsigned char>(bytes[attr]) != 0x0C) attr += 8 + static_cast<unsigned char>(bytes[attr + 2]);
+  ASSERT_EQ(bytes[attr + 8], 1);  // attribute message version 1: the datatype after the name, padded to 8
+  const std::size_t name_size = static_cast<unsigned char>(bytes[attr + 10]);
+  const std::size_t datatype = attr + 8 + 8 + (name_size + 7) / 8 * 8;
+  const struct {
+    std::size_t at;
+    char value;
+    const char* why;
+  } damage[] = {
+      {attr, 0x07, "message type 7, which huauv never writes"},      // an external file list
+      {attr + 4, 0x02, "message flags 2 (shared or unknown)"},        // a shared message
+      {datatype, 0x16, "attribute's datatype class 6, which huauv never writes"},  // a compound
+  };
+  ASSERT_EQ(static_cast<unsigned char>(bytes[datatype]) >> 4, 1);  // datatype version 1
+  int n = 0;
+  for (const auto& d : damage) {
+    std::string damaged = bytes;
+    damaged[d.at] = d.value;
+    const std::string p = file("message" + std::to_string(n++) + ".h5");
+    std::ofstream(p, std::ios::binary) << damaged;
+    const std::string e = bad_file_error([&] { H5Reader(p).read_i64("/eval/steps"); });
+    EXPECT_NE(e.find(p + ": /: corrupt object header (" + d.why + ")"), std::string::npos) << e;
   }
 }
 

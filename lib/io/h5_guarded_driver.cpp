@@ -12,6 +12,8 @@
 #include <new>
 #include <vector>
 
+#include "io/h5_superblock.hpp"
+
 namespace huauv::io::detail {
 
 namespace {
@@ -40,41 +42,6 @@ void record(GuardedFile* f, int err) {
 }
 bool dropping(const GuardedFile* f) { return f->guard && (f->guard->error != 0 || f->guard->discard); }
 
-// n bytes at off as a read returns them: zeros past the end of the file.
-bool read_zero_filled(int fd, haddr_t eof, haddr_t off, unsigned char* buf, size_t n) {
-  std::memset(buf, 0, n);
-  if (off >= eof) return true;
-  size_t want = static_cast<size_t>(std::min<haddr_t>(n, eof - off));
-  while (want > 0) {
-    const ssize_t got = ::pread(fd, buf, want, static_cast<off_t>(off));
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return got == 0;
-    want -= static_cast<size_t>(got);
-    off += static_cast<haddr_t>(got);
-    buf += got;
-  }
-  return true;
-}
-
-// The superblock's size of lengths, where HDF5 looks for the superblock (offset 0, 512, 1024, ...).
-unsigned superblock_length_size(int fd, haddr_t eof) {
-  static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-  for (haddr_t at = 0; at + 16 <= eof; at = at ? 2 * at : 512) {
-    unsigned char b[16];
-    if (!read_zero_filled(fd, eof, at, b, sizeof b)) return 0;
-    if (std::memcmp(b, sig, sizeof sig) != 0) continue;
-    const unsigned n = b[8] <= 1 ? b[14] : b[10];  // versions 0-1, then 2-3
-    return n == 2 || n == 4 || n == 8 || n == 16 || n == 32 ? n : 0;
-  }
-  return 0;
-}
-
-std::uint64_t decode_length(const unsigned char* p, unsigned n) {
-  std::uint64_t v = 0;  // little-endian; HDF5 keeps the low 8 bytes of a longer length
-  for (unsigned i = 0; i < n && i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-  return v;
-}
-
 // HDF5 1.10 walks the objects of a global heap collection (H5HG__cache_heap_deserialize)
 // trusting their sizes: an object of size 0 never moves the walk on, and the reading process
 // hangs for good, SIGTERM or not (a fuzzer's find: a damaged format-1 eval file held `huauv
@@ -84,7 +51,7 @@ std::uint64_t decode_length(const unsigned char* p, unsigned n) {
 bool heap_walk_ends(const GuardedFile* f, haddr_t addr, const unsigned char* head) {
   const unsigned len = f->length_size;
   if (len == 0) return true;  // no superblock HDF5 could read either
-  const std::uint64_t size = decode_length(head + 8, len);
+  const std::uint64_t size = decode_le(head + 8, len);
   if (addr > f->eoa || size > f->eoa - addr) return true;  // HDF5's read of it fails
   const std::uint64_t hdr = 8 + len, obj_hdr = 8 + len;
   std::vector<unsigned char> chunk;
@@ -100,7 +67,7 @@ bool heap_walk_ends(const GuardedFile* f, haddr_t addr, const unsigned char* hea
     std::memset(h, 0, sizeof h);
     if (p < chunk.size()) std::memcpy(h, chunk.data() + p, static_cast<size_t>(std::min<std::uint64_t>(obj_hdr, chunk.size() - p)));
     const unsigned idx = h[0] | (h[1] << 8);
-    const std::uint64_t obj = decode_length(h + 8, len);
+    const std::uint64_t obj = decode_le(h + 8, len);
     const std::uint64_t need = idx > 0 ? obj_hdr + 8 * ((obj + 7) / 8) : obj;  // HDF5's arithmetic, wrap included
     if (need == 0 || need > size - p) return false;
     p += need;
@@ -133,7 +100,8 @@ H5FD_t* g_open(const char* name, unsigned flags, hid_t fapl, haddr_t maxaddr) {
   f->inode = st.st_ino;
   const auto* info = static_cast<const FaplInfo*>(H5Pget_driver_info(fapl));
   f->guard = info ? info->guard : nullptr;
-  f->length_size = superblock_length_size(fd, f->eof);
+  const Superblock sb = find_superblock(fd, f->eof);
+  f->length_size = valid_size(sb.length_size) ? sb.length_size : 0;
   return &f->pub;
 }
 

@@ -144,10 +144,12 @@ def main():
     t_all = time.monotonic()
     for d in docs:
         mine = [b for b in found if b[0] == d]
-        if not mine:
-            continue
         copy = os.path.join(work, re.sub(r"[^A-Za-z0-9]+", "_", d))
-        clean_copy(src, build, copy)
+        # A copy of the tree (some 45 MB) only where a block runs, removed once they all pass: a
+        # copy per file ran a CI machine out of disk.
+        if any(not b[4] and not b[5] for b in mine):
+            clean_copy(src, build, copy)
+        failed_before = len(failed)
         for _, line, kind, code, skip, err in mine:
             where = f"{d}:{line}"
             if err:
@@ -183,6 +185,8 @@ def main():
             print(f"  {'ok  ' if rc == 0 else 'FAIL'} {where} {kind} {dt:6.1f} s", flush=True)
             if rc != 0:
                 failed.append((where, rc, code, log))
+        if len(failed) == failed_before:
+            shutil.rmtree(copy, ignore_errors=True)
     for where, rc, code, log in failed:
         print(f"\n--- {where}: exit {rc}\n{code}--- output (last 3000 characters):\n{log[-3000:]}")
     for e in errors:
