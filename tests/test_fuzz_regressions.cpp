@@ -109,6 +109,11 @@ const std::vector<Find> kFinds = {
     // HDF5 took 3.3 GB and 8 s converting its 3 characters (libFuzzer: RSS over 4 GB). Number
     // types, and a string's base type, must be 1, 2, 4 or 8 bytes with their bits inside them.
     {"h5", "vlen_base_size", "eval/e.h5: /: corrupt object header (attribute's number datatype of 1128726529 bytes)"},
+    // Found by fuzz_h5 after about 2,800 executions of the test command's 20 s (on a clean clone;
+    // a campaign found it too, after about 8,000): the header check read 0 bytes into an empty
+    // buffer, memset on its null data pointer (UBSan). A read of nothing returns at once now;
+    // the truncated file is HDF5's to refuse.
+    {"h5", "superblock_read_empty", "eval/e.h5 for reading (HDF5: truncated file: eof = 7777"},
 };
 
 }  // namespace

@@ -11,6 +11,7 @@
 namespace huauv::io::detail {
 
 bool read_zero_filled(int fd, std::uint64_t eof, std::uint64_t off, unsigned char* buf, std::size_t n) {
+  if (n == 0) return true;  // an empty vector's buffer may be null (fuzz_h5: superblock_read_empty)
   std::memset(buf, 0, n);
   if (off >= eof) return true;
   auto want = static_cast<std::size_t>(std::min<std::uint64_t>(n, eof - off));
