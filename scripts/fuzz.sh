@@ -41,7 +41,10 @@ fi
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+# Line tables only, not full debug information: the sanitizers' reports still name file and line,
+# and build-fuzz/ takes less disk (a CI machine ran out of it).
 CC="$CC_FUZZ" CXX="$CXX_FUZZ" cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHUAUV_FUZZ=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DBUILD_TESTING=OFF -DHUAUV_BENCH=OFF -DHUAUV_PYTHON=OFF "${launcher[@]}" >/dev/null
 targets=()
 for h in "${HARNESSES[@]}"; do targets+=(--target "fuzz_$h"); done
