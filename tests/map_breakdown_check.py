@@ -9,6 +9,7 @@ causes add up to its failed trials; a file that is not Lee's, or another grid, e
 """
 import csv
 import os
+import shutil
 import subprocess
 import sys
 
@@ -25,16 +26,16 @@ def run(*args):
 
 
 def grid(huauv, out, *source):
-    if not os.path.exists(out):
-        r = subprocess.run([huauv, "eval", *source, "--seed", "1000", "--grid", "--out", out],
-                           capture_output=True, text=True)
-        assert r.returncode == 0, (source, r.stdout, r.stderr)
+    r = subprocess.run([huauv, "eval", *source, "--seed", "1000", "--grid", "--out", out],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, (source, r.stdout, r.stderr)
     return out
 
 
 def main():
     work, huauv = sys.argv[1], sys.argv[2]
-    os.makedirs(work, exist_ok=True)
+    shutil.rmtree(work, ignore_errors=True)  # maps flown by this binary, never an earlier run's
+    os.makedirs(work)
     lee = grid(huauv, os.path.join(work, "lee_env2.h5"),
                os.path.join(ROOT, "configs", "experiments", "table2", "lee_env2_air_water.yaml"))
     agents = [grid(huauv, os.path.join(work, f"nav_ddpg_env2_s{s}.h5"), "--policy",

@@ -121,7 +121,7 @@ std::string datatype_problem(const unsigned char* t, u64 n, int depth = 0) {
       if (n < 16) return "datatype shorter than its properties";
       const std::string why = datatype_problem(t + 8, n - 8, depth + 1);
       if (!why.empty()) return why;
-      if ((t[0 + 1] & 0x0F) == 1 && ((t[8] & 0x0F) != 0 || le(t + 12, 4) != 1))
+      if ((t[1] & 0x0F) == 1 && ((t[8] & 0x0F) != 0 || le(t + 12, 4) != 1))
         return "variable-length string of a base type other than bytes";
       return "";
     }
@@ -175,9 +175,11 @@ std::string attribute_problem(const unsigned char* b, u64 n, const View& f) {
   if (dt < 8) return "attribute datatype shorter than its header";
   const u64 elem = le(b + dt_at + 4, 4);
   const unsigned cls = b[dt_at] & 0x0F;
-  // A damaged size of 6 for a heap ID made H5A__read copy 16 bytes out of 6.
-  if (cls == 9 && elem != 4 + f.A + 4)
-    return "attribute's variable-length datatype of " + std::to_string(elem) + " bytes, not " + std::to_string(8 + f.A);
+  // A damaged size of 6 for a heap ID (length, collection address, index) made H5A__read copy
+  // 16 bytes out of 6.
+  const u64 heap_id = 4 + f.A + 4;
+  if (cls == 9 && elem != heap_id)
+    return "attribute's variable-length datatype of " + std::to_string(elem) + " bytes, not " + std::to_string(heap_id);
   if (const std::string why = datatype_problem(b + dt_at, dt); !why.empty()) return "attribute's " + why;
   u64 points = 0;
   if (const std::string why = dataspace_problem(b + ds_at, ds, f.L, points); !why.empty()) return "attribute " + why;
@@ -490,6 +492,13 @@ bool check_object_header(hid_t loc, const char* name, const std::string& file, c
   unsigned intent = 0;
   if (fid.ok() && H5Fget_intent(fid.get(), &intent) >= 0 && (intent & H5F_ACC_RDWR))
     return H5Oexists_by_name(loc, name, H5P_DEFAULT) > 0;
+  // The root's header was walked before the file opened (root_header_problem, H5Reader): only
+  // whether HDF5 loads it is asked here, at each lookup.
+  if (std::strcmp(name, "/") == 0) {
+    fid.reset();
+    H5O_info_t info;
+    return H5Oget_info_by_name2(loc, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0;
+  }
   void* handle = nullptr;
   if (!fid.ok() || H5Fget_vfd_handle(fid.get(), H5P_DEFAULT, &handle) < 0 || !handle) return false;
   const View f = view_of(*static_cast<int*>(handle));
@@ -500,7 +509,7 @@ bool check_object_header(hid_t loc, const char* name, const std::string& file, c
   // The link gives the header's address before HDF5 loads it (a damaged size asked it for 4 GiB).
   H5L_info_t link;
   u64 checked = ~u64{0};
-  if (std::strcmp(name, "/") != 0 && H5Lget_info(loc, name, &link, H5P_DEFAULT) >= 0 && link.type == H5L_TYPE_HARD) {
+  if (H5Lget_info(loc, name, &link, H5P_DEFAULT) >= 0 && link.type == H5L_TYPE_HARD) {
     refuse(header_problem(f, link.u.address));
     checked = link.u.address;
   }

@@ -16,6 +16,7 @@ std::string root_header_problem(int fd);
 // one huauv reads. False, with HDF5's error stack set, where HDF5 cannot load the header: the
 // caller refuses the object (or skips a dangling link) rather than asking HDF5 to load it again.
 // A file open for writing is not checked (its headers may be in HDF5's cache only).
+// The root's ("/") is walked once, by root_header_problem before the file opens.
 bool check_object_header(hid_t loc, const char* name, const std::string& file, const std::string& obj);
 
 }  // namespace huauv::io::detail
