@@ -13,3 +13,4 @@ select: {pairs: 200, seed: 778}
 experiments:
   - {name: lev_ddpg_env2_collide100, experiment: navigator/ablations/ddpg_env2_collide100.yaml, method: ddpg, env: 2, runtime: 480, cost: 30}
   - {name: lev_ddpg_env2_r025, experiment: navigator/ablations/ddpg_env2_r025.yaml, method: ddpg, env: 2, runtime: 480, cost: 30}
+  - {name: lev_ddpg_env2_state, experiment: navigator/ablations/ddpg_env2_state.yaml, method: ddpg, env: 2, runtime: 480, cost: 30}

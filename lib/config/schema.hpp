@@ -210,6 +210,8 @@ void fields(V& v, TaskParams& p) {
   v("tank_clearance", p.tank_clearance, nonneg);
   v("tank_edge_fraction", p.tank_edge_fraction, unit);
   v("tank_edge_band", p.tank_edge_band, positive);
+  v({"observe_depth", kTagInterface}, p.observe_depth);
+  v({"observe_velocity", kTagInterface}, p.observe_velocity);
   v({"rng_streams", kTagLearnerOnly}, p.rng_streams, Range{1, 2});
 }
 template <class V>

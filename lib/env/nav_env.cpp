@@ -31,6 +31,9 @@ double wrap_pi(double a) {
 Vector3 to_vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 }  // namespace
 
+int obs_dim(const TaskParams& t) { return kObsDim + (t.observe_depth ? 1 : 0) + (t.observe_velocity ? 3 : 0); }
+int obs_velocity_index(const TaskParams& t) { return kObsDim + (t.observe_depth ? 1 : 0); }
+
 void target_features(const Vector3& position, double yaw, const Vector3& target, float* out3) {
   const Vector3 d = target - position;
   const double horizontal = std::hypot(d.x(), d.y());
@@ -183,6 +186,15 @@ void NavEnv::update_observation() {
   for (int i = 0; i < 20; ++i) obs_[i] = i < n ? static_cast<float>(ep_.scan.range[i]) : 0.0f;
   for (int i = 0; i < 3; ++i) obs_[20 + i] = static_cast<float>(ep_.prev_action[i]);
   target_features(st.position, st.yaw(), ep_.target, obs_.data() + 23);
+  if (cfg_.task.observe_depth) obs_[kObsDepth] = static_cast<float>(st.position.z());
+  if (cfg_.task.observe_velocity) {
+    const double c = std::cos(st.yaw()), sn = std::sin(st.yaw());
+    const Vector3& v = st.linear_velocity;
+    float* out = obs_.data() + obs_velocity_index(cfg_.task);
+    out[0] = static_cast<float>(c * v.x() + sn * v.y());   // forward
+    out[1] = static_cast<float>(-sn * v.x() + c * v.y());  // left
+    out[2] = static_cast<float>(v.z());
+  }
 }
 
 template <class RefFn>
@@ -265,7 +277,8 @@ StepResult NavEnv::step_lee_baseline() {
       Eigen::Vector3d::Zero());
 }
 
-YMirror::YMirror(const ExperimentConfig& cfg) : beams_(std::min(cfg.sensor.beams, 20)) {
+YMirror::YMirror(const ExperimentConfig& cfg)
+    : beams_(std::min(cfg.sensor.beams, 20)), velocity_(cfg.task.observe_velocity ? obs_velocity_index(cfg.task) : -1) {
   auto refuse = [](const std::string& why) {
     throw ConfigError("agent.mirror_augmentation: " + why + ", so the flight reflected in y is not a flight of this world");
   };
@@ -304,6 +317,7 @@ Observation YMirror::observation(const Observation& o) const {
   // previous action), so reflected observations are bit-identical to the mirrored flight's.
   m[22] = 0.0f - o[22];  // previous action's yaw change
   m[23] = 0.0f - o[23];  // heading error to the target
+  if (velocity_ >= 0) m[velocity_ + 1] = 0.0f - o[velocity_ + 1];  // left velocity
   return m;
 }
 

@@ -15,9 +15,19 @@
 
 namespace huauv {
 
+// The paper's observation (docs/model.md §5): 20 ranges, the previous action, the target part.
 constexpr int kObsDim = 26;
+// What task.observe_depth and task.observe_velocity append (docs/navigator.md): z, then the
+// velocity in the yaw frame. An Observation holds the most; a run uses obs_dim(task) of it,
+// and the floats past that stay 0.
+constexpr int kObsDepth = 26;
+constexpr int kMaxObsDim = 30;
 constexpr int kActDim = 3;
-using Observation = std::array<float, kObsDim>;
+using Observation = std::array<float, kMaxObsDim>;
+// The observation's length for these task settings: kObsDim, + 1 for depth, + 3 for velocity.
+int obs_dim(const TaskParams& t);
+// Where the velocity's three floats start (after the depth where both are on).
+int obs_velocity_index(const TaskParams& t);
 
 enum class Outcome : int { arrived = 0, collision = 1, timeout = 2, running = -1 };
 enum class CollisionCause : int { none = 0, range = 1, floor = 2, ceiling = 3, contact = 4 };
@@ -80,7 +90,8 @@ class NavEnv {
   // lee.reference_speed > 0, a constant-speed straight trajectory from the start instead.
   StepResult step_lee_baseline();
 
-  const Observation& observation() const { return obs_; }
+  const Observation& observation() const { return obs_; }  // obs_dim() floats used
+  int obs_dim() const { return huauv::obs_dim(cfg_.task); }
   const EpisodeState& episode() const { return ep_; }
   const VehicleState& vehicle() const { return sim_->state(); }
   double distance_to_target() const;
@@ -122,6 +133,7 @@ class NavEnv {
 //   beams 0..n-1 reversed (beam angle -> -angle: the fan is symmetric about the body x axis),
 //   previous action and action: the yaw change [2] negated (speed and vertical speed kept),
 //   heading error [23] negated, elevation [24] and distance [25] kept;
+//   depth kept, and the velocity's left component negated (forward and up kept);
 //   reward, arrival and collision unchanged (they depend on distances and z only).
 class YMirror {
  public:
@@ -133,6 +145,7 @@ class YMirror {
 
  private:
   int beams_;  // beams in the observation
+  int velocity_ = -1;  // index of the velocity's forward component; -1 without it
 };
 
 }  // namespace huauv

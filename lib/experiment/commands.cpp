@@ -73,7 +73,7 @@ std::unique_ptr<EvalPolicy> make_eval_policy(const ExperimentConfig& cfg, const 
     if (checkpoint.empty())
       throw UsageError(std::string("method ") + method_name(cfg.method) +
                        " needs --checkpoint PATH (a checkpoint.bin written by `huauv train`)");
-    p->agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
+    p->agent = rl::make_agent(cfg.method, cfg.agent, obs_dim(cfg.task), kActDim, 0);
     p->trained_rng_streams = trained_rng_streams(load_agent_from_checkpoint(checkpoint, *p->agent).config_identity);
     p->agent->set_threads(cfg.compute.threads);
     p->policy = [a = p->agent.get(), explore = cfg.eval.explore](const Observation& o) {

@@ -46,11 +46,14 @@ class Box:
         return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
 
 
-def observation_space(no_return=20.0, n=None):
+def observation_space(no_return=20.0, n=None, depth=False, velocity=False):
     """The 26 floats of docs/model.md §5: 20 ranges, the previous action, the relative yaw and
-    pitch to the target and its distance."""
-    low = np.array([0.0] * 20 + [-1.0] * 3 + [-math.pi, -math.pi / 2, 0.0], dtype=np.float32)
-    high = np.array([no_return] * 20 + [1.0] * 3 + [math.pi, math.pi / 2, np.inf], dtype=np.float32)
+    pitch to the target and its distance; then z with task.observe_depth, and the velocity in
+    the yaw frame (forward, left, up) with task.observe_velocity (docs/navigator.md)."""
+    extra = (1 if depth else 0) + (3 if velocity else 0)
+    low = np.array([0.0] * 20 + [-1.0] * 3 + [-math.pi, -math.pi / 2, 0.0] + [-np.inf] * extra, dtype=np.float32)
+    high = np.array([no_return] * 20 + [1.0] * 3 + [math.pi, math.pi / 2, np.inf] + [np.inf] * extra,
+                    dtype=np.float32)
     if n is not None:
         low, high = np.tile(low, (n, 1)), np.tile(high, (n, 1))
     return Box(low, high, dtype=np.float32)
@@ -77,7 +80,7 @@ class NavEnv(_core.NavEnv):
 
     def __init__(self, config="default", *, seed=None, mode="train"):
         super().__init__(config, seed=seed, mode=mode)
-        self.observation_space = observation_space(self.no_return)
+        self.observation_space = observation_space(self.no_return, None, self.observe_depth, self.observe_velocity)
         self.action_space = action_space()
 
     def close(self):
@@ -87,7 +90,7 @@ class NavEnv(_core.NavEnv):
 class VecNavEnv(_core.VecNavEnv):
     """N NavEnvs stepped in C++ on `threads` worker threads; env i is NavEnv(config, seed=seed+i).
 
-    step(actions[n, 3]) -> (obs[n, 26], reward[n], terminated[n], truncated[n], info) with
+    step(actions[n, 3]) -> (obs[n, 26 or more], reward[n], terminated[n], truncated[n], info) with
     same-step auto-reset: a finished env's returned observation starts its next episode, its
     last observation is info["final_obs"][i] and info["_final_obs"][i] is True. The other info
     arrays describe the state after the action, before the auto-reset.
@@ -97,9 +100,9 @@ class VecNavEnv(_core.VecNavEnv):
 
     def __init__(self, n, config="default", *, seed=None, threads=None, mode="train"):
         super().__init__(n, config, seed=seed, threads=threads, mode=mode)
-        self.single_observation_space = observation_space(self.no_return)
+        self.single_observation_space = observation_space(self.no_return, None, self.observe_depth, self.observe_velocity)
         self.single_action_space = action_space()
-        self.observation_space = observation_space(self.no_return, n)
+        self.observation_space = observation_space(self.no_return, n, self.observe_depth, self.observe_velocity)
         self.action_space = action_space(n)
 
     def close(self):

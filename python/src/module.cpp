@@ -26,9 +26,11 @@ const char* outcome_name(Outcome o) {
   return "?";
 }
 
-py::array_t<float> obs_array(const Observation& o) {
-  py::array_t<float> a(kObsDim);
-  std::copy(o.begin(), o.end(), a.mutable_data());
+// The observation's first `dim` floats (obs_dim(task): the paper's 26, or more with
+// task.observe_depth / observe_velocity).
+py::array_t<float> obs_array(const Observation& o, int dim) {
+  py::array_t<float> a(dim);
+  std::copy_n(o.begin(), dim, a.mutable_data());
   return a;
 }
 
@@ -132,7 +134,7 @@ class PyNavEnv {
         throw py::value_error("NavEnv.reset: options takes no keys (the protocol is the constructor's mode)");
     }
     slot_.reset(seed);
-    return py::make_tuple(obs_array(slot_.env.observation()), slot_info(slot_));
+    return py::make_tuple(obs_array(slot_.env.observation(), slot_.env.obs_dim()), slot_info(slot_));
   }
 
   py::tuple step(const py::handle& action) {
@@ -140,7 +142,7 @@ class PyNavEnv {
     if (slot_.over)
       throw std::runtime_error("NavEnv.step: the episode is over (terminated or truncated); call reset()");
     const EnvSlot::Step s = slot_.step(checked_action(action, "NavEnv.step"));
-    return py::make_tuple(obs_array(slot_.env.observation()), s.reward, s.terminated, s.truncated, slot_info(slot_));
+    return py::make_tuple(obs_array(slot_.env.observation(), slot_.env.obs_dim()), s.reward, s.terminated, s.truncated, slot_info(slot_));
   }
 
   const ExperimentConfig& cfg() const { return loaded_.cfg; }
@@ -197,7 +199,9 @@ py::dict evaluate(const py::object& policy, const py::object& config, std::optio
   const bool lee = policy.is_none() || (py::isinstance<py::str>(policy) && policy.cast<std::string>() == "lee");
   if (!lee) {
     if (!PyCallable_Check(policy.ptr())) throw py::type_error("evaluate: policy must be a callable, None or 'lee'");
-    fn = [policy](const Observation& o) { return checked_action(policy(obs_array(o)), "evaluate: policy"); };
+    fn = [policy, dim = obs_dim(checked.task)](const Observation& o) {
+      return checked_action(policy(obs_array(o, dim)), "evaluate: policy");
+    };
   }
   std::atomic<bool> stop{false};
   std::vector<TrialResult> results;
@@ -271,6 +275,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("max_steps", [](const PyNavEnv& e) { return e.cfg().task.max_steps; })
       .def_property_readonly("step_duration", [](const PyNavEnv& e) { return e.cfg().task.step_duration; })
       .def_property_readonly("no_return", [](const PyNavEnv& e) { return e.cfg().sensor.no_return; })
+      .def_property_readonly("observe_depth", [](const PyNavEnv& e) { return e.cfg().task.observe_depth; })
+      .def_property_readonly("observe_velocity", [](const PyNavEnv& e) { return e.cfg().task.observe_velocity; })
       .def_property_readonly("vehicle_state", &PyNavEnv::state);
 
   m.def("evaluate", &evaluate, py::arg("policy"), py::arg("config"), py::kw_only(), py::arg("trials") = py::none(),

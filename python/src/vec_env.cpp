@@ -173,7 +173,8 @@ class PyVecNavEnv {
     if (!options.is_none() && options.cast<py::dict>().size() != 0)
       throw py::value_error("VecNavEnv.reset: options takes no keys");
     const auto n = static_cast<py::ssize_t>(envs_.size());
-    py::array_t<float> obs({n, static_cast<py::ssize_t>(kObsDim)});
+    const int dim = obs_dim(loaded_.cfg.task);
+    py::array_t<float> obs({n, static_cast<py::ssize_t>(dim)});
     InfoArrays info(n);
     float* o = obs.mutable_data();
     const auto ip = info.ptrs();
@@ -183,7 +184,7 @@ class PyVecNavEnv {
         EnvSlot& e = *envs_[i];
         e.reset(seed ? std::optional<std::uint64_t>(*seed + i) : std::nullopt);
         const Observation& ob = e.env.observation();
-        std::copy(ob.begin(), ob.end(), o + static_cast<std::size_t>(i) * kObsDim);
+        std::copy_n(ob.begin(), dim, o + static_cast<std::size_t>(i) * dim);
         ip.put(i, e);
       });
     }
@@ -207,8 +208,9 @@ class PyVecNavEnv {
         throw py::value_error("VecNavEnv.step: actions must be finite; env " + std::to_string(k / kActDim) +
                               " has a non-finite entry");
 
-    py::array_t<float> obs({n, static_cast<py::ssize_t>(kObsDim)});
-    py::array_t<float> final_obs({n, static_cast<py::ssize_t>(kObsDim)});
+    const int dim = obs_dim(loaded_.cfg.task);
+    py::array_t<float> obs({n, static_cast<py::ssize_t>(dim)});
+    py::array_t<float> final_obs({n, static_cast<py::ssize_t>(dim)});
     py::array_t<double> reward(n);
     py::array_t<bool> terminated(n), truncated(n);
     InfoArrays info(n);
@@ -218,7 +220,7 @@ class PyVecNavEnv {
     bool* te = terminated.mutable_data();
     bool* tr = truncated.mutable_data();
     const auto ip = info.ptrs();
-    std::fill(fo, fo + n * kObsDim, 0.0f);
+    std::fill(fo, fo + n * dim, 0.0f);
     {
       py::gil_scoped_release nogil;
       const KernelClock clock(kernel_wall_, kernel_cpu_);
@@ -230,16 +232,16 @@ class PyVecNavEnv {
         te[i] = s.terminated;
         tr[i] = s.truncated;
         ip.put(i, e);
-        float* oi = o + static_cast<std::size_t>(i) * kObsDim;
+        float* oi = o + static_cast<std::size_t>(i) * dim;
         if (e.over) {
           // Same-step auto-reset: the final observation goes to info, the returned one starts
           // the env's next episode.
           const Observation& last = e.env.observation();
-          std::copy(last.begin(), last.end(), fo + static_cast<std::size_t>(i) * kObsDim);
+          std::copy_n(last.begin(), dim, fo + static_cast<std::size_t>(i) * dim);
           e.reset(std::nullopt);
         }
         const Observation& ob = e.env.observation();
-        std::copy(ob.begin(), ob.end(), oi);
+        std::copy_n(ob.begin(), dim, oi);
       });
     }
     py::array_t<bool> done(n);
@@ -287,7 +289,9 @@ void bind_vec_env(py::module_& m) {
       .def_property_readonly("threads", &PyVecNavEnv::threads)
       .def_property_readonly("mode", &PyVecNavEnv::mode)
       .def_property_readonly("max_steps", [](const PyVecNavEnv& e) { return e.cfg().task.max_steps; })
-      .def_property_readonly("no_return", [](const PyVecNavEnv& e) { return e.cfg().sensor.no_return; });
+      .def_property_readonly("no_return", [](const PyVecNavEnv& e) { return e.cfg().sensor.no_return; })
+      .def_property_readonly("observe_depth", [](const PyVecNavEnv& e) { return e.cfg().task.observe_depth; })
+      .def_property_readonly("observe_velocity", [](const PyVecNavEnv& e) { return e.cfg().task.observe_velocity; });
 }
 
 }  // namespace huauv::py_binding

@@ -20,8 +20,8 @@
 using namespace huauv;
 
 namespace {
-void put(std::ofstream& f, const Observation& o, double reward, bool term, bool trunc, bool is_reset) {
-  f.write(reinterpret_cast<const char*>(o.data()), sizeof(float) * o.size());
+void put(std::ofstream& f, const Observation& o, int dim, double reward, bool term, bool trunc, bool is_reset) {
+  f.write(reinterpret_cast<const char*>(o.data()), sizeof(float) * dim);
   f.write(reinterpret_cast<const char*>(&reward), sizeof reward);
   const char flags[3] = {static_cast<char>(term), static_cast<char>(trunc), static_cast<char>(is_reset)};
   f.write(flags, 3);
@@ -53,14 +53,14 @@ int main(int argc, char** argv) {
     if (train) env.reset_training(Rng::derive(seed, rng_stream::episode(k)), k);
     else env.reset(start, cfg.scenario.start_yaw, target, seed + k);
     ++k;
-    put(out, env.observation(), 0.0, false, false, true);
+    put(out, env.observation(), env.obs_dim(), 0.0, false, false, true);
   };
   reset();
   for (std::size_t i = 0; i + 2 < actions.size(); i += 3) {
     const StepResult r = env.step(Eigen::Vector3d(actions[i], actions[i + 1], actions[i + 2]));
     const bool term = r.collision || (!train && r.arrived);
     const bool trunc = !term && r.timeout;
-    put(out, env.observation(), r.reward, term, trunc, false);
+    put(out, env.observation(), env.obs_dim(), r.reward, term, trunc, false);
     if (term || trunc) reset();
   }
   return 0;

@@ -29,6 +29,16 @@ namespace {
 constexpr const char* kObservationLayout =
     "range[0..19] m (beam order fov_min..fov_max, 0 past sensor.beams), prev_action[20..22], "
     "heading_error[23] rad, elevation[24] rad, distance[25] m";
+// The paper's layout, followed by what task.observe_depth and task.observe_velocity append.
+std::string observation_layout(const TaskParams& t) {
+  std::string s = kObservationLayout;
+  if (t.observe_depth) s += ", z[" + std::to_string(kObsDepth) + "] m";
+  if (t.observe_velocity) {
+    const int i = obs_velocity_index(t);
+    s += ", velocity in the yaw frame (forward, left, up)[" + std::to_string(i) + ".." + std::to_string(i + 2) + "] m/s";
+  }
+  return s;
+}
 constexpr const char* kActionLayout =
     "[-1,1]^3: forward speed (a0+1)/2 task.v_max, vertical speed a1 task.vz_max, yaw change a2 task.yaw_max";
 constexpr std::uint8_t kNormalisationNone = 0;
@@ -103,7 +113,7 @@ std::vector<std::uint8_t> policy_file_bytes(const PolicyFile& pf) {
   p.put(pf.provenance.alpha);
   p.put(static_cast<std::uint32_t>(pf.policy.obs_dim()));
   p.put(static_cast<std::uint32_t>(pf.policy.act_dim()));
-  p.put_string(kObservationLayout);
+  p.put_string(observation_layout(parse_stored_config(pf.config_yaml, "policy file's config").task));
   p.put(kNormalisationNone);
   p.put_string(kActionLayout);
   p.put_string(head_name(pf.policy.method()));
@@ -139,16 +149,26 @@ PolicyFile load_policy_bytes(const std::vector<std::uint8_t>& bytes, const std::
     prov.export_version = pr.get_string("export_version");
     prov.source = pr.get_string("source");
     prov.alpha = pr.get<double>("alpha");
-    const auto obs_dim = pr.get<std::uint32_t>("obs_dim");
+    const auto file_obs_dim = pr.get<std::uint32_t>("obs_dim");
     const auto act_dim = pr.get<std::uint32_t>("act_dim");
     const std::string obs_layout = pr.get_string("observation layout");
     const auto norm = pr.get<std::uint8_t>("normalisation");
     const std::string act_layout = pr.get_string("action layout");
     const std::string head = pr.get_string("action head");
-    if (obs_dim != kObsDim || act_dim != kActDim || obs_layout != kObservationLayout || act_layout != kActionLayout)
-      throw FormatError(path + ": written for an observation of " + std::to_string(obs_dim) + " and an action of " +
-                        std::to_string(act_dim) + " (" + obs_layout + "; " + act_layout + "); this huauv has " +
-                        std::to_string(kObsDim) + " and " + std::to_string(kActDim) + " (" + kObservationLayout + "; " +
+    // The embedded config must build exactly this network, on this observation.
+    ExperimentConfig cfg;
+    try {
+      cfg = parse_stored_config(config_yaml, path + " (embedded config)");
+    } catch (const ConfigError& e) {
+      throw FormatError(std::string(e.what()));
+    }
+    const int want_obs = obs_dim(cfg.task);
+    const std::string want_layout = observation_layout(cfg.task);
+    if (static_cast<int>(file_obs_dim) != want_obs || act_dim != kActDim || obs_layout != want_layout ||
+        act_layout != kActionLayout)
+      throw FormatError(path + ": written for an observation of " + std::to_string(file_obs_dim) + " and an action of " +
+                        std::to_string(act_dim) + " (" + obs_layout + "; " + act_layout + "); its config and this huauv have " +
+                        std::to_string(want_obs) + " and " + std::to_string(kActDim) + " (" + want_layout + "; " +
                         kActionLayout + ")");
     if (norm != kNormalisationNone)
       throw FormatError(path + ": observation normalisation " + std::to_string(norm) + " (this huauv has none, 0)");
@@ -160,21 +180,14 @@ PolicyFile load_policy_bytes(const std::vector<std::uint8_t>& bytes, const std::
     const rl::Activation output = activation_from(pr.get<std::uint8_t>("output activation"), path);
     const std::vector<int> sizes(sizes32.begin(), sizes32.end());
 
-    // The embedded config must build exactly this network.
-    ExperimentConfig cfg;
-    try {
-      cfg = parse_stored_config(config_yaml, path + " (embedded config)");
-    } catch (const ConfigError& e) {
-      throw FormatError(std::string(e.what()));
-    }
     if (cfg.method != m)
       throw FormatError(path + ": the network is a " + method_name(m) + " actor but the embedded config has method " +
                         method_name(cfg.method));
-    const rl::ActorShape want = rl::actor_shape(m, cfg.agent, kObsDim, kActDim);
+    const rl::ActorShape want = rl::actor_shape(m, cfg.agent, want_obs, kActDim);
     if (sizes != want.sizes || (sizes.size() > 2 && hidden != want.hidden) || output != want.output)
       throw FormatError(path + ": actor network " + sizes_text(sizes) + " does not have the shape " +
                         sizes_text(want.sizes) + " that the embedded config (agent.actor_hidden, observation " +
-                        std::to_string(kObsDim) + ", action " + std::to_string(kActDim) + ") builds");
+                        std::to_string(want_obs) + ", action " + std::to_string(kActDim) + ") builds");
     rl::Mlp<float> net(sizes, hidden, output);
     pr.get_array(net.params(), net.num_params(), "actor weights");
     if (!pr.at_end()) throw FormatError(path + ": trailing bytes after the actor weights");
@@ -196,7 +209,7 @@ PolicyFile policy_from_checkpoint(const std::string& checkpoint, const std::stri
   text << in.rdbuf();
   ExperimentConfig cfg = parse_stored_config(text.str(), config_path);
   if (cfg.method == Method::lee) throw ConfigError(config_path + ": method lee has no policy network");
-  auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, 0);
+  auto agent = rl::make_agent(cfg.method, cfg.agent, obs_dim(cfg.task), kActDim, 0);
   TrainLoopState loop;
   const CheckpointHeader h = load_checkpoint(checkpoint, *agent, loop);
   if (const std::string d = resume_config_difference(h.config_identity, cfg); !d.empty())

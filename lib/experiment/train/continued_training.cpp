@@ -18,7 +18,7 @@ ContinuedTrainingTest::ContinuedTrainingTest(const ExperimentConfig& cfg, const 
     : warmup_(cfg.agent.warmup),
       arrival_repeats_(cfg.agent.arrival_repeats),
       noise_sigma_(cfg.eval.noise_sigma),
-      agent_(rl::make_agent(cfg.method, restart_params(cfg, trained), kObsDim, kActDim,
+      agent_(rl::make_agent(cfg.method, restart_params(cfg, trained), obs_dim(cfg.task), kActDim,
                             Rng::derive(seed, rng_stream::kRestart))) {
   agent_->load_networks_from(trained);
   agent_->set_threads(cfg.compute.threads);

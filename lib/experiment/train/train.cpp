@@ -229,7 +229,7 @@ TrainResult run_training(const ExperimentConfig& cfg_in, const TrainOptions& opt
   const RunPaths paths(opt.out_dir);
   TrainOptions run_opt = opt;  // its config_yaml follows the checkpoint's streams on a resume
 
-  auto agent = rl::make_agent(cfg.method, cfg.agent, kObsDim, kActDim, Rng::derive(opt.seed, rng_stream::kAgent));
+  auto agent = rl::make_agent(cfg.method, cfg.agent, obs_dim(cfg.task), kActDim, Rng::derive(opt.seed, rng_stream::kAgent));
   agent->set_threads(cfg.compute.threads);  // not in config_identity: results are the same
   const std::optional<YMirror> mirror = cfg.agent.mirror_augmentation ? std::optional<YMirror>(cfg) : std::nullopt;
   std::optional<HindsightRelabeller> her;
