@@ -54,6 +54,9 @@ def normal(text):
     if d["task"].get("tank_edge_fraction") == 0 and d["task"].get("tank_edge_band") == 1:
         d["task"].pop("tank_edge_fraction")
         d["task"].pop("tank_edge_band")
+    for k in ("observe_depth", "observe_velocity"):
+        if d["task"].get(k) is False:
+            d["task"].pop(k)
     # task.rng_streams 2, the new default, changes the fixed-start trainings' goal stream on
     # purpose (issue 31, section 4); the old layout's configs ran with 1.
     if d["task"].get("rng_streams") == 2:

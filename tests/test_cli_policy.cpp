@@ -169,7 +169,7 @@ INSTANTIATE_TEST_SUITE_P(Methods, PolicyBitIdentity, ::testing::Values("ddpg", "
 // file is that plus the config text and a few hundred bytes of header.
 TEST(PolicyFile, HoldsTheActorOnly) {
   const fs::path pol = exported("ddpg");
-  const PolicyFile pf = load_policy_file(pol.string());
+  PolicyFile pf = load_policy_file(pol.string());
   EXPECT_EQ(pf.policy.actor().num_params(), 26u * 24 + 24 + 24 * 16 + 16 + 16 * 3 + 3);
   const auto size = fs::file_size(pol);
   EXPECT_GT(size, 4 * pf.policy.actor().num_params() + pf.config_yaml.size());
@@ -227,6 +227,8 @@ TEST(PolicyFile, RefusesAConfigThatChangesItsInterface) {
   refused(cfg + " --set agent.actor_hidden=[32,32]", "agent.actor_hidden is [32, 32] but policy");
   refused(cfg + " --set sensor.range_max=8", "sensor.range_max is 8 but policy");
   refused(cfg + " --set task.yaw_max=0.5", "task.yaw_max");
+  refused(cfg + " --set task.observe_depth=true", "task.observe_depth is true but policy");
+  refused(cfg + " --set task.observe_velocity=true", "task.observe_velocity is true but policy");
   refused(cfg + " --set method=sac", "method is sac but policy");
   refused("--set task.v_max=0.3", "task.v_max is 0.3 but policy");  // the embedded config, overridden
   refused("--set eval.explore=true", "eval.explore needs the training checkpoint");
@@ -248,6 +250,54 @@ TEST(PolicyFile, RefusesAConfigThatChangesItsInterface) {
     const std::string leaf = dot == std::string::npos ? k : "  " + k.substr(dot + 1);
     EXPECT_NE(dump.find("\n" + leaf + ":"), std::string::npos) << k;
   }
+}
+
+// A run that observes its own state (task.observe_depth, observe_velocity) exports a 30-input
+// actor whose layout names the two, acts as its agent, and evaluates as its checkpoint does.
+TEST(PolicyFile, CarriesTheObservedState) {
+  const fs::path cfg = tmp("state.yaml"), dir = tmp("state_run"), pol = tmp("state.policy");
+  fs::remove_all(dir);
+  std::ofstream(cfg) << tiny_yaml("ddpg");  // the two keys through --set: tiny_yaml's task is a flow map
+  const std::string obs = " --set task.observe_depth=true --set task.observe_velocity=true";
+  CmdResult r = run("train " + cfg.string() + obs + " --episodes 4 --seed 5 --out " + dir.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  r = run("export-policy " + (dir / "checkpoint.bin").string() + " --out " + pol.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("actor 30-24-16-3"), std::string::npos) << r.out;
+  PolicyFile pf = load_policy_file(pol.string());
+  EXPECT_EQ(pf.policy.obs_dim(), 30);
+  const ExperimentConfig c = parse_stored_config(pf.config_yaml, "embedded");
+  ASSERT_TRUE(c.task.observe_depth && c.task.observe_velocity);
+  auto agent = rl::make_agent(c.method, c.agent, obs_dim(c.task), kActDim, 0);
+  load_agent_from_checkpoint((dir / "checkpoint.bin").string(), *agent);
+  NavEnv env(c);
+  env.reset(Vector3(0, 0, 2.5), 0.0, Vector3(2, 3, -1), 3);
+  int differ = 0, steps = 0;
+  for (; steps < 40; ++steps) {
+    float a[kActDim], b[kActDim];
+    agent->act(env.observation().data(), a, false);
+    pf.policy.act(env.observation().data(), b);
+    differ += std::memcmp(a, b, sizeof a) != 0;
+    if (env.step(Eigen::Vector3d(a[0], a[1], a[2])).done()) break;
+  }
+  EXPECT_GT(steps, 5);
+  EXPECT_EQ(differ, 0);
+  const std::string proto = " --test water_air --trials 3 --seed 1000 --set task.max_steps=60";
+  const fs::path ha = tmp("state_ckpt.h5"), hb = tmp("state_pol.h5");
+  r = run("eval " + (dir / "config.yaml").string() + " --checkpoint " + (dir / "checkpoint.bin").string() + proto +
+          " --out " + ha.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  r = run("eval --policy " + pol.string() + proto + " --out " + hb.string());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  expect_same_datasets(ha, hb);
+  // The paper's config cannot fly it, nor can this config fly a 26-input policy.
+  r = run("eval " + cfg.string() + " --policy " + pol.string() + " --trials 1 --out " + tmp("state_x.h5").string());
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("task.observe_depth is false but policy"), std::string::npos) << r.out;
+  r = run("eval " + cfg.string() + obs + " --policy " + exported("ddpg").string() + " --trials 1 --out " +
+          tmp("state_y.h5").string());
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("task.observe_depth is true but policy"), std::string::npos) << r.out;
 }
 
 TEST(PolicyFile, ExportRefusesAConfigThatIsNotTheRuns) {

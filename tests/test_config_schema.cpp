@@ -70,7 +70,7 @@ TEST(KeyTags, InterfaceKeysAreThePolicyFormatsList) {
   const std::set<std::string> documented = {
       "method",           "agent.actor_hidden", "sensor.beams",           "sensor.fov_min_deg", "sensor.fov_max_deg",
       "sensor.range_min", "sensor.range_max",   "sensor.range_max_water", "sensor.no_return",   "task.step_duration",
-      "task.v_max",       "task.vz_max",        "task.yaw_max"};
+      "task.v_max",       "task.vz_max",        "task.yaw_max",           "task.observe_depth", "task.observe_velocity"};
   EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()), documented);
   EXPECT_EQ(keys.size(), documented.size());
   EXPECT_EQ(keys_tagged(kTagCompute), std::vector<std::string>{"compute"});  // one section

@@ -50,6 +50,19 @@ TEST(YMirror, ReversesTheFanAndFlipsTheYawTerms) {
   const Observation r7 = m7.observation(o);
   for (int i = 0; i < 7; ++i) EXPECT_EQ(r7[i], o[6 - i]) << "beam " << i;
   for (int i = 7; i < 20; ++i) EXPECT_EQ(r7[i], o[i]) << "slot " << i;
+  // The vehicle's own state (task.observe_depth, observe_velocity): z, forward and up speed
+  // kept, the left speed flipped.
+  const YMirror mx(cfg_env(2, "task: {observe_depth: true, observe_velocity: true}\n"));
+  Observation ox;
+  for (int i = 0; i < kMaxObsDim; ++i) ox[i] = 0.25f * static_cast<float>(i) - 3.0f;
+  const Observation rx = mx.observation(ox);
+  for (int i : {26, 27, 29}) EXPECT_EQ(rx[i], ox[i]) << i;
+  EXPECT_EQ(rx[28], -ox[28]);
+  EXPECT_EQ(mx.observation(rx), ox);
+  const YMirror mv(cfg_env(2, "task: {observe_velocity: true}\n"));
+  const Observation rv = mv.observation(ox);
+  for (int i : {26, 28}) EXPECT_EQ(rv[i], ox[i]) << i;
+  EXPECT_EQ(rv[27], -ox[27]);
 }
 
 // Every env-step transition (s, a, r, s', arrived, collision) of a flight, reflected, is the
@@ -59,7 +72,9 @@ TEST(YMirror, ReversesTheFanAndFlipsTheYawTerms) {
 // the observation: every entry agrees bit for bit (measured over this 87-step flight), and so
 // do the reward and the flags.
 TEST(YMirror, ReflectedTransitionIsTheTransitionOfTheMirroredFlight) {
-  const ExperimentConfig cfg = cfg_env(2, kSymmetricVehicle);
+  for (const std::string obs : {"", "task: {observe_depth: true, observe_velocity: true}\n"}) {
+  SCOPED_TRACE(obs.empty() ? "the paper's observation" : obs);
+  const ExperimentConfig cfg = cfg_env(2, kSymmetricVehicle + obs);
   const YMirror m(cfg);
   NavEnv a(cfg), b(cfg);
   a.reset({3.6, -2.4, -1.0}, 0.0, {-1.0, 1.5, 2.5}, 7);
@@ -87,7 +102,7 @@ TEST(YMirror, ReflectedTransitionIsTheTransitionOfTheMirroredFlight) {
 
     // m(transition of a) against the transition of b.
     const Observation ms = m.observation(ta.s), ms2 = m.observation(ta.s2);
-    for (int i = 0; i < kObsDim; ++i)
+    for (int i = 0; i < a.obs_dim(); ++i)
       for (const auto& [x, y] : {std::pair{ms[i], tb.s[i]}, std::pair{ms2[i], tb.s2[i]}}) {
         ++entries;
         bit_equal += std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y);
@@ -109,6 +124,7 @@ TEST(YMirror, ReflectedTransitionIsTheTransitionOfTheMirroredFlight) {
   EXPECT_TRUE(crossed) << "the flight should leave the water";
   EXPECT_TRUE(collided) << "the flight should end in a collision (reward_collide)";
   EXPECT_EQ(bit_equal, entries) << "worst difference " << worst;
+  }
 }
 
 // Worlds that are not symmetric in y are refused with the key named.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "config/config.hpp"
@@ -200,6 +201,70 @@ TEST(NavEnv, PreviousActionIsObserved) {
   EXPECT_FLOAT_EQ(env.observation()[20], 0.5f);
   EXPECT_FLOAT_EQ(env.observation()[21], -0.25f);
   EXPECT_FLOAT_EQ(env.observation()[22], 1.0f);
+}
+
+// task.observe_depth and observe_velocity append z and the velocity in the yaw frame
+// (docs/navigator.md), and change nothing else: the first 26 floats, the rewards and the
+// flight are bit for bit those of the paper's observation, and the floats past it stay 0.
+TEST(NavEnv, ObservedStateIsAppendedAndChangesNothingElse) {
+  const std::string both = "task: {observe_depth: true, observe_velocity: true}\n";
+  EXPECT_EQ(NavEnv(cfg_env(2)).obs_dim(), 26);
+  EXPECT_EQ(NavEnv(cfg_env(2, "task: {observe_depth: true}\n")).obs_dim(), 27);
+  EXPECT_EQ(NavEnv(cfg_env(2, "task: {observe_velocity: true}\n")).obs_dim(), 29);
+  NavEnv paper(cfg_env(2)), ext(cfg_env(2, both)), vel(cfg_env(2, "task: {observe_velocity: true}\n"));
+  for (NavEnv* e : {&paper, &ext, &vel}) e->reset({3.6, -2.4, -1.0}, 0.7, {-1.0, 1.5, 2.5}, 7);
+  bool air = false, water = false;
+  for (int k = 0; k < 120; ++k) {
+    const Observation &o = paper.observation(), &x = ext.observation(), &v = vel.observation();
+    ASSERT_EQ(std::memcmp(o.data(), x.data(), kObsDim * sizeof(float)), 0) << "step " << k;
+    for (int i = kObsDim; i < kMaxObsDim; ++i) ASSERT_EQ(o[i], 0.0f) << i;
+    const VehicleState& st = ext.vehicle();
+    EXPECT_EQ(x[26], static_cast<float>(st.position.z())) << "step " << k;
+    // The world velocity turned by -yaw about z (Eigen's rotation, not the env's formula).
+    const Vector3 yaw_frame = Eigen::AngleAxisd(-st.yaw(), Vector3::UnitZ()) * st.linear_velocity;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(x[27 + j], yaw_frame[j], 1e-6 + 1e-6 * std::fabs(yaw_frame[j])) << "step " << k << " axis " << j;
+      EXPECT_EQ(v[26 + j], x[27 + j]) << "step " << k;  // without depth the velocity starts at 26
+    }
+    (st.position.z() > 0 ? air : water) = true;
+    const Eigen::Vector3d a(std::sin(0.31 * k), 0.8 * std::cos(0.17 * k) + 0.3, 0.9 * std::sin(0.05 * k + 1.0));
+    const StepResult rp = paper.step(a), rx = ext.step(a);
+    vel.step(a);
+    ASSERT_EQ(rp.reward, rx.reward) << "step " << k;
+    ASSERT_EQ(rp.done(), rx.done()) << "step " << k;
+    ASSERT_EQ(paper.vehicle().position, ext.vehicle().position) << "step " << k;
+    if (rp.done()) break;
+  }
+  EXPECT_TRUE(air);
+  EXPECT_TRUE(water);
+}
+
+// The velocity is the vehicle's own, in its yaw frame: at rest it is 0; flying at full forward
+// speed, with no vertical speed or yaw change, it is the displacement over a step (finite
+// difference, in the yaw frame) to the step's small change of speed, and it points forward
+// whatever the yaw.
+TEST(NavEnv, ObservedVelocityIsTheFlightsInTheYawFrame) {
+  for (double yaw : {0.0, 2.2, -1.3}) {
+    SCOPED_TRACE("yaw " + std::to_string(yaw));
+    NavEnv env(cfg_env(1, "wind: {enabled: false}\ntask: {observe_velocity: true}\n"));
+    env.reset({0, 0, 2.5}, yaw, {3, 3, 2.5}, 1);
+    for (int j = 26; j < 29; ++j) EXPECT_EQ(env.observation()[j], 0.0f);
+    for (int k = 0; k < 40; ++k) env.step(Eigen::Vector3d(1.0, 0.0, 0.0));  // 8 s: near steady
+    const Vector3 p0 = env.vehicle().position;
+    const Observation o0 = env.observation();
+    env.step(Eigen::Vector3d(1.0, 0.0, 0.0));
+    const Observation& o1 = env.observation();
+    const double dt = env.config().task.step_duration;
+    const Vector3 fd = Eigen::AngleAxisd(-env.vehicle().yaw(), Vector3::UnitZ()) * (env.vehicle().position - p0) / dt;
+    for (int j = 0; j < 3; ++j) {
+      const double mid = 0.5 * (o0[26 + j] + o1[26 + j]), change = std::fabs(o1[26 + j] - o0[26 + j]);
+      EXPECT_NEAR(mid, fd[j], 1e-3 + change) << "axis " << j;
+    }
+    const double v_max = env.config().task.v_max;
+    EXPECT_GT(o1[26], 0.8 * v_max);  // forward, near the commanded speed
+    EXPECT_NEAR(o1[27], 0.0, 0.02 * v_max);
+    EXPECT_NEAR(o1[28], 0.0, 0.02 * v_max);
+  }
 }
 
 TEST(NavEnv, SameSeedSameTrajectoryBitForBit) {

@@ -131,7 +131,9 @@ void check_against_navenv(const ExperimentConfig& cfg, std::uint64_t seed, std::
 TEST(Her, RelabelledTransitionEqualsNavEnvForThatTarget) {
   for (const std::string scenario : {"env1", "env2"})
     for (const std::string task : {"task: {progress_reward: 10.0, train_arrival_radius: 0.5}",
-                                   "task: {start_sampling: tank}"}) {
+                                   "task: {start_sampling: tank}",
+                                   // the vehicle's own state appended: relabelling leaves it as flown
+                                   "task: {start_sampling: tank, observe_depth: true, observe_velocity: true}"}) {
       SCOPED_TRACE(scenario + " " + task);
       const ExperimentConfig cfg = config("scenario: " + scenario + "\n" + task + "\n");
       int air = 0, water = 0, arrivals = 0;
@@ -235,9 +237,10 @@ class RecordingAgent : public rl::Agent {
   std::vector<Push> pushes;
   void act(const float*, float* a, bool) override { a[0] = a[1] = a[2] = 0; }
   void store(const float* s, const float* a, float r, const float* s2, bool terminal) override {
-    Push p;
-    std::copy_n(s, kObsDim, p.s.begin());
-    std::copy_n(s2, kObsDim, p.s2.begin());
+    Push p{};
+    // Every pointer stored here is an Observation's (a relabelled transition or its mirror image).
+    std::copy_n(s, kMaxObsDim, p.s.begin());
+    std::copy_n(s2, kMaxObsDim, p.s2.begin());
     std::copy_n(a, 3, p.a.begin());
     p.r = r;
     p.terminal = terminal;
@@ -257,7 +260,9 @@ class RecordingAgent : public rl::Agent {
 }  // namespace
 
 TEST(Her, ComposesWithArrivalRepeatsAndMirror) {
-  const ExperimentConfig cfg = config("scenario: env2\ntask: {start_sampling: tank}\n");
+  for (const std::string obs : {"", ", observe_depth: true, observe_velocity: true"}) {
+  SCOPED_TRACE(obs);
+  const ExperimentConfig cfg = config("scenario: env2\ntask: {start_sampling: tank" + obs + "}\n");
   const Flight f = fly(cfg, 4, 1);
   const YMirror mirror(cfg);
   for (int repeats : {1, 3})
@@ -290,6 +295,7 @@ TEST(Her, ComposesWithArrivalRepeatsAndMirror) {
       for (const HerTransition& t : out) arrived += t.arrived;
       EXPECT_GT(arrived, 0);
     }
+  }
 }
 
 TEST(Her, TrainingResumesBitIdentically) {

@@ -7,8 +7,9 @@ import pytest
 import huauv
 from conftest import config, run
 
-RECORD = np.dtype([("obs", "<f4", (26,)), ("reward", "<f8"), ("terminated", "i1"), ("truncated", "i1"),
-                   ("reset", "i1")])
+def record(dim):
+    return np.dtype([("obs", "<f4", (dim,)), ("reward", "<f8"), ("terminated", "i1"), ("truncated", "i1"),
+                     ("reset", "i1")])
 
 
 def actions(seed, k):
@@ -18,15 +19,15 @@ def actions(seed, k):
     return a
 
 
-def cpp_trace(trace_bin, tmp, cfg, mode, seed, acts):
+def cpp_trace(trace_bin, tmp, cfg, mode, seed, acts, dim=26):
     af, out = tmp / f"a{seed}.f64", tmp / f"t{seed}.bin"
     acts.astype("<f8").tofile(af)
     r = run(trace_bin, cfg, mode, seed, af, out)
     assert r.returncode == 0, r.stderr
-    return np.fromfile(out, dtype=RECORD)
+    return np.fromfile(out, dtype=record(dim))
 
 
-def py_trace(env, acts):
+def py_trace(env, acts, dim=26):
     rec = []
     obs, _ = env.reset()
     rec.append((obs, 0.0, 0, 0, 1))
@@ -36,31 +37,38 @@ def py_trace(env, acts):
         if term or trunc:
             obs, _ = env.reset()
             rec.append((obs, 0.0, 0, 0, 1))
-    return np.array(rec, dtype=RECORD)
+    return np.array(rec, dtype=record(dim))
 
 
 CASES = [("experiments/table2/paper/sac_env1.yaml", "train", 11), ("experiments/table2/paper/sac_env2.yaml", "train", 12), ("experiments/table2/lee_env2_air_water.yaml", "test", 13)]
+# The vehicle's own state appended (task.observe_depth, observe_velocity): 30 floats.
+STATE = ("experiments/navigator/ablations/ddpg_env2_state.yaml", "train", 14)
 
 
-@pytest.mark.parametrize("name, mode, seed", CASES)
+@pytest.mark.parametrize("name, mode, seed", CASES + [STATE])
 def test_nav_env_matches_cpp(trace_bin, tmp, name, mode, seed):
     cfg = config(name)
     acts = actions(seed, 700)
-    ref = cpp_trace(trace_bin, tmp, cfg, mode, seed, acts)
-    got = py_trace(huauv.NavEnv(cfg, seed=seed, mode=mode), acts)
+    env = huauv.NavEnv(cfg, seed=seed, mode=mode)
+    dim = env.observation_space.shape[0]
+    assert dim == (30 if (name, mode, seed) == STATE else 26)
+    ref = cpp_trace(trace_bin, tmp, cfg, mode, seed, acts, dim)
+    got = py_trace(env, acts, dim)
     assert ref.shape == got.shape
     assert ref["reset"].sum() >= 2, "the sequence should span several episodes"
     assert ref.tobytes() == got.tobytes()
 
 
-@pytest.mark.parametrize("name, mode, seed", CASES[1:])
+@pytest.mark.parametrize("name, mode, seed", CASES[1:] + [STATE])
 def test_vec_env_matches_cpp(trace_bin, tmp, name, mode, seed):
     # Env i of VecNavEnv(seed=S) is NavEnv(seed=S + i); with same-step auto-reset, step k's
     # returned observation is the next reset's where the C++ trace has a step and a reset record.
     cfg, n, k = config(name), 3, 400
+    dim = 30 if (name, mode, seed) == STATE else 26
     acts = [actions(seed + 100 * i, k) for i in range(n)]
-    refs = [cpp_trace(trace_bin, tmp, cfg, mode, seed + i, acts[i]) for i in range(n)]
+    refs = [cpp_trace(trace_bin, tmp, cfg, mode, seed + i, acts[i], dim) for i in range(n)]
     vec = huauv.VecNavEnv(n, cfg, seed=seed, threads=2, mode=mode)
+    assert vec.single_observation_space.shape == (dim,) and vec.observation_space.shape == (n, dim)
     obs, _ = vec.reset()
     pos = [0] * n
     for i in range(n):
