@@ -73,57 +73,57 @@ TEST(YMirror, ReversesTheFanAndFlipsTheYawTerms) {
 // do the reward and the flags.
 TEST(YMirror, ReflectedTransitionIsTheTransitionOfTheMirroredFlight) {
   for (const std::string obs : {"", "task: {observe_depth: true, observe_velocity: true}\n"}) {
-  SCOPED_TRACE(obs.empty() ? "the paper's observation" : obs);
-  const ExperimentConfig cfg = cfg_env(2, kSymmetricVehicle + obs);
-  const YMirror m(cfg);
-  NavEnv a(cfg), b(cfg);
-  a.reset({3.6, -2.4, -1.0}, 0.0, {-1.0, 1.5, 2.5}, 7);
-  b.reset({3.6, 2.4, -1.0}, 0.0, {-1.0, -1.5, 2.5}, 7);
-  int steps = 0, entries = 0, bit_equal = 0;
-  double worst = 0;
-  bool collided = false, crossed = false;
-  for (int k = 0; k < 200; ++k) {
-    const float u[kActDim] = {static_cast<float>(std::sin(0.31 * k)), static_cast<float>(0.8 * std::cos(0.17 * k) + 0.3),
-                              static_cast<float>(0.9 * std::sin(0.05 * k + 1.0))};
-    const std::array<float, kActDim> mu = m.action(u);
-    Transition ta, tb;
-    ta.s = a.observation();
-    tb.s = b.observation();
-    ta.a = {u[0], u[1], u[2]};
-    tb.a = mu;
-    const StepResult ra = a.step(Eigen::Vector3d(u[0], u[1], u[2]));
-    const StepResult rb = b.step(Eigen::Vector3d(mu[0], mu[1], mu[2]));
-    ta.s2 = a.observation();
-    tb.s2 = b.observation();
-    ta.r = static_cast<float>(ra.reward);
-    tb.r = static_cast<float>(rb.reward);
-    ta.arrived = ra.arrived, tb.arrived = rb.arrived;
-    ta.collision = ra.collision, tb.collision = rb.collision;
+    SCOPED_TRACE(obs.empty() ? "the paper's observation" : obs);
+    const ExperimentConfig cfg = cfg_env(2, kSymmetricVehicle + obs);
+    const YMirror m(cfg);
+    NavEnv a(cfg), b(cfg);
+    a.reset({3.6, -2.4, -1.0}, 0.0, {-1.0, 1.5, 2.5}, 7);
+    b.reset({3.6, 2.4, -1.0}, 0.0, {-1.0, -1.5, 2.5}, 7);
+    int steps = 0, entries = 0, bit_equal = 0;
+    double worst = 0;
+    bool collided = false, crossed = false;
+    for (int k = 0; k < 200; ++k) {
+      const float u[kActDim] = {static_cast<float>(std::sin(0.31 * k)), static_cast<float>(0.8 * std::cos(0.17 * k) + 0.3),
+                                static_cast<float>(0.9 * std::sin(0.05 * k + 1.0))};
+      const std::array<float, kActDim> mu = m.action(u);
+      Transition ta, tb;
+      ta.s = a.observation();
+      tb.s = b.observation();
+      ta.a = {u[0], u[1], u[2]};
+      tb.a = mu;
+      const StepResult ra = a.step(Eigen::Vector3d(u[0], u[1], u[2]));
+      const StepResult rb = b.step(Eigen::Vector3d(mu[0], mu[1], mu[2]));
+      ta.s2 = a.observation();
+      tb.s2 = b.observation();
+      ta.r = static_cast<float>(ra.reward);
+      tb.r = static_cast<float>(rb.reward);
+      ta.arrived = ra.arrived, tb.arrived = rb.arrived;
+      ta.collision = ra.collision, tb.collision = rb.collision;
 
-    // m(transition of a) against the transition of b.
-    const Observation ms = m.observation(ta.s), ms2 = m.observation(ta.s2);
-    for (int i = 0; i < a.obs_dim(); ++i)
-      for (const auto& [x, y] : {std::pair{ms[i], tb.s[i]}, std::pair{ms2[i], tb.s2[i]}}) {
-        ++entries;
-        bit_equal += std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y);
-        worst = std::max(worst, double(std::fabs(x - y)));
+      // m(transition of a) against the transition of b.
+      const Observation ms = m.observation(ta.s), ms2 = m.observation(ta.s2);
+      for (int i = 0; i < a.obs_dim(); ++i)
+        for (const auto& [x, y] : {std::pair{ms[i], tb.s[i]}, std::pair{ms2[i], tb.s2[i]}}) {
+          ++entries;
+          bit_equal += std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y);
+          worst = std::max(worst, double(std::fabs(x - y)));
+        }
+      EXPECT_EQ(m.action(ta.a.data()), tb.a) << "step " << k;
+      EXPECT_EQ(std::bit_cast<std::uint32_t>(ta.r), std::bit_cast<std::uint32_t>(tb.r)) << "step " << k;
+      EXPECT_EQ(ta.arrived, tb.arrived) << "step " << k;
+      ASSERT_EQ(ta.collision, tb.collision) << "step " << k;
+      ASSERT_EQ(ra.done(), rb.done()) << "step " << k;
+      crossed |= a.vehicle().position.z() > 0.0;
+      ++steps;
+      if (ra.done()) {
+        collided = ra.collision;
+        break;
       }
-    EXPECT_EQ(m.action(ta.a.data()), tb.a) << "step " << k;
-    EXPECT_EQ(std::bit_cast<std::uint32_t>(ta.r), std::bit_cast<std::uint32_t>(tb.r)) << "step " << k;
-    EXPECT_EQ(ta.arrived, tb.arrived) << "step " << k;
-    ASSERT_EQ(ta.collision, tb.collision) << "step " << k;
-    ASSERT_EQ(ra.done(), rb.done()) << "step " << k;
-    crossed |= a.vehicle().position.z() > 0.0;
-    ++steps;
-    if (ra.done()) {
-      collided = ra.collision;
-      break;
     }
-  }
-  EXPECT_GT(steps, 50);
-  EXPECT_TRUE(crossed) << "the flight should leave the water";
-  EXPECT_TRUE(collided) << "the flight should end in a collision (reward_collide)";
-  EXPECT_EQ(bit_equal, entries) << "worst difference " << worst;
+    EXPECT_GT(steps, 50);
+    EXPECT_TRUE(crossed) << "the flight should leave the water";
+    EXPECT_TRUE(collided) << "the flight should end in a collision (reward_collide)";
+    EXPECT_EQ(bit_equal, entries) << "worst difference " << worst;
   }
 }
 

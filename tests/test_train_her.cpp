@@ -261,40 +261,40 @@ class RecordingAgent : public rl::Agent {
 
 TEST(Her, ComposesWithArrivalRepeatsAndMirror) {
   for (const std::string obs : {"", ", observe_depth: true, observe_velocity: true"}) {
-  SCOPED_TRACE(obs);
-  const ExperimentConfig cfg = config("scenario: env2\ntask: {start_sampling: tank" + obs + "}\n");
-  const Flight f = fly(cfg, 4, 1);
-  const YMirror mirror(cfg);
-  for (int repeats : {1, 3})
-    for (bool with_mirror : {false, true}) {
-      SCOPED_TRACE(std::to_string(repeats) + (with_mirror ? " mirror" : ""));
-      Rng rng(2);
-      const std::vector<HerTransition> out = f.her.relabel(rng);
-      RecordingAgent agent;
-      std::size_t expected = 0;
-      const std::optional<YMirror> m = with_mirror ? std::optional<YMirror>(cfg) : std::nullopt;
-      for (const HerTransition& t : out) {
-        const std::size_t before = agent.pushes.size();
-        store_relabelled(agent, repeats, m, t);
-        const std::size_t copies = t.arrived ? repeats : 1;
-        expected += copies * (with_mirror ? 2 : 1);
-        ASSERT_EQ(agent.pushes.size(), expected);
-        for (std::size_t c = 0; c < copies; ++c) {
-          EXPECT_TRUE(same_bits(agent.pushes[before + c].s, t.s));
-          EXPECT_EQ(agent.pushes[before + c].r, t.r);
+    SCOPED_TRACE(obs);
+    const ExperimentConfig cfg = config("scenario: env2\ntask: {start_sampling: tank" + obs + "}\n");
+    const Flight f = fly(cfg, 4, 1);
+    const YMirror mirror(cfg);
+    for (int repeats : {1, 3})
+      for (bool with_mirror : {false, true}) {
+        SCOPED_TRACE(std::to_string(repeats) + (with_mirror ? " mirror" : ""));
+        Rng rng(2);
+        const std::vector<HerTransition> out = f.her.relabel(rng);
+        RecordingAgent agent;
+        std::size_t expected = 0;
+        const std::optional<YMirror> m = with_mirror ? std::optional<YMirror>(cfg) : std::nullopt;
+        for (const HerTransition& t : out) {
+          const std::size_t before = agent.pushes.size();
+          store_relabelled(agent, repeats, m, t);
+          const std::size_t copies = t.arrived ? repeats : 1;
+          expected += copies * (with_mirror ? 2 : 1);
+          ASSERT_EQ(agent.pushes.size(), expected);
+          for (std::size_t c = 0; c < copies; ++c) {
+            EXPECT_TRUE(same_bits(agent.pushes[before + c].s, t.s));
+            EXPECT_EQ(agent.pushes[before + c].r, t.r);
+          }
+          if (with_mirror) {  // the mirror image follows, as the trainer stores real transitions
+            const auto& p = agent.pushes[before + copies];
+            EXPECT_TRUE(same_bits(p.s, mirror.observation(t.s)));
+            EXPECT_TRUE(same_bits(p.s2, mirror.observation(t.s2)));
+            EXPECT_EQ(p.a[2], 0.0f - t.a[2]);
+            EXPECT_EQ(p.terminal, t.terminal);
+          }
         }
-        if (with_mirror) {  // the mirror image follows, as the trainer stores real transitions
-          const auto& p = agent.pushes[before + copies];
-          EXPECT_TRUE(same_bits(p.s, mirror.observation(t.s)));
-          EXPECT_TRUE(same_bits(p.s2, mirror.observation(t.s2)));
-          EXPECT_EQ(p.a[2], 0.0f - t.a[2]);
-          EXPECT_EQ(p.terminal, t.terminal);
-        }
+        int arrived = 0;
+        for (const HerTransition& t : out) arrived += t.arrived;
+        EXPECT_GT(arrived, 0);
       }
-      int arrived = 0;
-      for (const HerTransition& t : out) arrived += t.arrived;
-      EXPECT_GT(arrived, 0);
-    }
   }
 }
 
