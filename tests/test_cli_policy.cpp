@@ -84,6 +84,22 @@ fs::path exported(const std::string& method) {
   }
   return p;
 }
+// Along a flight of the agent from (0, 0, 2.5) to (2, 3, -1), the policy file's actor gives the
+// agent's deterministic actions bit for bit.
+void expect_acts_as_agent(const ExperimentConfig& c, rl::Agent& agent, PolicyFile& pf) {
+  NavEnv env(c);
+  env.reset(Vector3(0, 0, 2.5), 0.0, Vector3(2, 3, -1), 3);
+  int differ = 0, steps = 0;
+  for (; steps < 40; ++steps) {
+    float a[kActDim], b[kActDim];
+    agent.act(env.observation().data(), a, false);
+    pf.policy.act(env.observation().data(), b);
+    differ += std::memcmp(a, b, sizeof a) != 0;
+    if (env.step(Eigen::Vector3d(a[0], a[1], a[2])).done()) break;
+  }
+  EXPECT_GT(steps, 5);
+  EXPECT_EQ(differ, 0);
+}
 }  // namespace
 
 class PolicyBitIdentity : public ::testing::TestWithParam<std::string> {};
@@ -100,19 +116,7 @@ TEST_P(PolicyBitIdentity, ActsAsTheAgent) {
   EXPECT_EQ(pf.provenance.episodes, 4);
   EXPECT_EQ(pf.provenance.source, method + "_run/checkpoint.bin");
   EXPECT_EQ(pf.provenance.alpha, agent->alpha());
-  NavEnv env(c);
-  env.reset(Vector3(0, 0, 2.5), 0.0, Vector3(2, 3, -1), 3);
-  int differ = 0, steps = 0;
-  for (; steps < 40; ++steps) {
-    float a[kActDim], b[kActDim];
-    agent->act(env.observation().data(), a, false);
-    pf.policy.act(env.observation().data(), b);
-    differ += std::memcmp(a, b, sizeof a) != 0;
-    const StepResult r = env.step(Eigen::Vector3d(a[0], a[1], a[2]));
-    if (r.collision || r.timeout) break;
-  }
-  EXPECT_GT(steps, 5);
-  EXPECT_EQ(differ, 0);
+  expect_acts_as_agent(c, *agent, pf);
 }
 
 // `huauv eval --policy` writes the same datasets as `huauv eval --checkpoint`, given the run's
@@ -270,18 +274,7 @@ TEST(PolicyFile, CarriesTheObservedState) {
   ASSERT_TRUE(c.task.observe_depth && c.task.observe_velocity);
   auto agent = rl::make_agent(c.method, c.agent, obs_dim(c.task), kActDim, 0);
   load_agent_from_checkpoint((dir / "checkpoint.bin").string(), *agent);
-  NavEnv env(c);
-  env.reset(Vector3(0, 0, 2.5), 0.0, Vector3(2, 3, -1), 3);
-  int differ = 0, steps = 0;
-  for (; steps < 40; ++steps) {
-    float a[kActDim], b[kActDim];
-    agent->act(env.observation().data(), a, false);
-    pf.policy.act(env.observation().data(), b);
-    differ += std::memcmp(a, b, sizeof a) != 0;
-    if (env.step(Eigen::Vector3d(a[0], a[1], a[2])).done()) break;
-  }
-  EXPECT_GT(steps, 5);
-  EXPECT_EQ(differ, 0);
+  expect_acts_as_agent(c, *agent, pf);
   const std::string proto = " --test water_air --trials 3 --seed 1000 --set task.max_steps=60";
   const fs::path ha = tmp("state_ckpt.h5"), hb = tmp("state_pol.h5");
   r = run("eval " + (dir / "config.yaml").string() + " --checkpoint " + (dir / "checkpoint.bin").string() + proto +
