@@ -225,8 +225,8 @@ struct TaskParams {
   // arrival radius and the collision range. 0: uniform only (as before the key).
   double tank_edge_fraction = 0.0;
   double tank_edge_band = 1.0;
-  // Observation beyond the paper's 26 floats (docs/navigator.md, "Observation"), appended in
-  // this order; both off by default (the paper's observation):
+  // Observation beyond the paper's 26 floats (docs/navigator.md, "Observing the vehicle's
+  // state"), appended in this order; both off by default (the paper's observation):
   //   observe_depth: the vehicle's z (m, up positive, the still surface at 0), what a pressure
   //     sensor and an altimeter give: the medium and the height above the floor;
   //   observe_velocity: its velocity in the yaw frame, forward, left and up (m/s), what a DVL
