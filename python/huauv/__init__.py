@@ -50,7 +50,12 @@ def observation_space(no_return=20.0, n=None, depth=False, velocity=False):
     """The 26 floats of docs/model.md §5: 20 ranges, the previous action, the relative yaw and
     pitch to the target and its distance; then z with task.observe_depth, and the velocity in
     the yaw frame (forward, left, up) with task.observe_velocity (docs/navigator.md)."""
-    extra = (1 if depth else 0) + (3 if velocity else 0)
+    return _space(no_return, n, OBS_DIM + (1 if depth else 0) + (3 if velocity else 0))
+
+
+def _space(no_return, n, dim):
+    # dim: the environment's own obs_dim (C++ obs_dim(task)); the floats past the paper's 26 are unbounded.
+    extra = dim - OBS_DIM
     low = np.array([0.0] * 20 + [-1.0] * 3 + [-math.pi, -math.pi / 2, 0.0] + [-np.inf] * extra, dtype=np.float32)
     high = np.array([no_return] * 20 + [1.0] * 3 + [math.pi, math.pi / 2, np.inf] + [np.inf] * extra,
                     dtype=np.float32)
@@ -80,7 +85,7 @@ class NavEnv(_core.NavEnv):
 
     def __init__(self, config="default", *, seed=None, mode="train"):
         super().__init__(config, seed=seed, mode=mode)
-        self.observation_space = observation_space(self.no_return, None, self.observe_depth, self.observe_velocity)
+        self.observation_space = _space(self.no_return, None, self.obs_dim)
         self.action_space = action_space()
 
     def close(self):
@@ -100,9 +105,9 @@ class VecNavEnv(_core.VecNavEnv):
 
     def __init__(self, n, config="default", *, seed=None, threads=None, mode="train"):
         super().__init__(n, config, seed=seed, threads=threads, mode=mode)
-        self.single_observation_space = observation_space(self.no_return, None, self.observe_depth, self.observe_velocity)
+        self.single_observation_space = _space(self.no_return, None, self.obs_dim)
         self.single_action_space = action_space()
-        self.observation_space = observation_space(self.no_return, n, self.observe_depth, self.observe_velocity)
+        self.observation_space = _space(self.no_return, n, self.obs_dim)
         self.action_space = action_space(n)
 
     def close(self):

@@ -277,6 +277,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("no_return", [](const PyNavEnv& e) { return e.cfg().sensor.no_return; })
       .def_property_readonly("observe_depth", [](const PyNavEnv& e) { return e.cfg().task.observe_depth; })
       .def_property_readonly("observe_velocity", [](const PyNavEnv& e) { return e.cfg().task.observe_velocity; })
+      .def_property_readonly("obs_dim", [](const PyNavEnv& e) { return obs_dim(e.cfg().task); })
       .def_property_readonly("vehicle_state", &PyNavEnv::state);
 
   m.def("evaluate", &evaluate, py::arg("policy"), py::arg("config"), py::kw_only(), py::arg("trials") = py::none(),

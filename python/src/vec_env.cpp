@@ -291,7 +291,8 @@ void bind_vec_env(py::module_& m) {
       .def_property_readonly("max_steps", [](const PyVecNavEnv& e) { return e.cfg().task.max_steps; })
       .def_property_readonly("no_return", [](const PyVecNavEnv& e) { return e.cfg().sensor.no_return; })
       .def_property_readonly("observe_depth", [](const PyVecNavEnv& e) { return e.cfg().task.observe_depth; })
-      .def_property_readonly("observe_velocity", [](const PyVecNavEnv& e) { return e.cfg().task.observe_velocity; });
+      .def_property_readonly("observe_velocity", [](const PyVecNavEnv& e) { return e.cfg().task.observe_velocity; })
+      .def_property_readonly("obs_dim", [](const PyVecNavEnv& e) { return obs_dim(e.cfg().task); });
 }
 
 }  // namespace huauv::py_binding

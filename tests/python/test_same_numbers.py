@@ -51,7 +51,10 @@ def test_nav_env_matches_cpp(trace_bin, tmp, name, mode, seed):
     acts = actions(seed, 700)
     env = huauv.NavEnv(cfg, seed=seed, mode=mode)
     dim = env.observation_space.shape[0]
-    assert dim == (30 if (name, mode, seed) == STATE else 26)
+    assert dim == env.obs_dim == (30 if (name, mode, seed) == STATE else 26)
+    # The public helper, from the two keys, gives the space the environment built from C++'s length.
+    helper = huauv.observation_space(env.no_return, None, env.observe_depth, env.observe_velocity)
+    assert helper.shape == (dim,) and np.array_equal(helper.low, env.observation_space.low)
     ref = cpp_trace(trace_bin, tmp, cfg, mode, seed, acts, dim)
     got = py_trace(env, acts, dim)
     assert ref.shape == got.shape
@@ -68,6 +71,7 @@ def test_vec_env_matches_cpp(trace_bin, tmp, name, mode, seed):
     acts = [actions(seed + 100 * i, k) for i in range(n)]
     refs = [cpp_trace(trace_bin, tmp, cfg, mode, seed + i, acts[i], dim) for i in range(n)]
     vec = huauv.VecNavEnv(n, cfg, seed=seed, threads=2, mode=mode)
+    assert vec.obs_dim == dim
     assert vec.single_observation_space.shape == (dim,) and vec.observation_space.shape == (n, dim)
     obs, _ = vec.reset()
     pos = [0] * n
