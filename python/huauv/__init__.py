@@ -50,7 +50,7 @@ def observation_space(no_return=20.0, n=None, depth=False, velocity=False):
     """The 26 floats of docs/model.md §5: 20 ranges, the previous action, the relative yaw and
     pitch to the target and its distance; then z with task.observe_depth, and the velocity in
     the yaw frame (forward, left, up) with task.observe_velocity (docs/navigator.md)."""
-    return _space(no_return, n, OBS_DIM + (1 if depth else 0) + (3 if velocity else 0))
+    return _space(no_return, n, _core.obs_dim(depth, velocity))
 
 
 def _space(no_return, n, dim):

@@ -280,6 +280,17 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("obs_dim", [](const PyNavEnv& e) { return obs_dim(e.cfg().task); })
       .def_property_readonly("vehicle_state", &PyNavEnv::state);
 
+  // The observation's length for these keys (NavEnv.obs_dim is that of its config).
+  m.def(
+      "obs_dim",
+      [](bool observe_depth, bool observe_velocity) {
+        TaskParams t;
+        t.observe_depth = observe_depth;
+        t.observe_velocity = observe_velocity;
+        return obs_dim(t);
+      },
+      py::arg("observe_depth") = false, py::arg("observe_velocity") = false);
+
   m.def("evaluate", &evaluate, py::arg("policy"), py::arg("config"), py::kw_only(), py::arg("trials") = py::none(),
         py::arg("seed") = py::none(), py::arg("out") = py::none(), py::arg("start") = py::none(),
         py::arg("target") = py::none(), py::arg("record_trajectories") = true);
