@@ -63,4 +63,9 @@ for c in 0 -5 '"long"' .nan true; do
   set +e; msg=$(/usr/bin/python3 "$REPO/workflow/scripts/sweep.py" prepare "$W/bad.yaml" "$W/bad" --bin "$BIN" 2>&1); rc=$?; set -e
   [ $rc = 2 ] && grep -q "experiments\[1\]: cost must be a positive number" <<< "$msg" || fail "cost: $c gave rc $rc: $msg"
 done
+# This spec has no select: a selection.yaml target is refused by name before any job runs,
+# not formatted into a failing select job.
+set +e; msg=$(HUAUV_BIN=$BIN "$REPO/scripts/workflow.sh" "$W/spec.yaml" "$W/a" -- --cores 1 train/ddpg_env1_s0/selection.yaml 2>&1); rc=$?; set -e
+[ $rc != 0 ] && grep -q "No rule to produce train/ddpg_env1_s0/selection.yaml" <<< "$msg" && ! grep -q "rule select" <<< "$msg" \
+  || fail "selection.yaml without select in the spec gave rc $rc: $msg"
 echo "longest_first: OK"

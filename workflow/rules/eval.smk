@@ -23,10 +23,11 @@ def eval_args(w):
 
 # huauv select (docs/navigator.md): every kept checkpoint and the final one on the spec's
 # validation pairs; writes selection.csv, selected.bin and, last, selection.yaml (the output).
+# Only for a spec with select: elsewhere no rule makes selection.yaml, which Snakemake says.
 rule select:
     input: "train/{run}/done.json"
     output: "train/{run}/selection.yaml"
-    wildcard_constraints: run=one_of(RUNS)
+    wildcard_constraints: run=one_of(RUNS if PLAN["select"] else [])
     log: "logs/select/{run}.log"
     threads: 1
     resources: mem_mb=1000, runtime=60
