@@ -5,6 +5,7 @@
 # run against their names and their config sizes (the input size the greedy scheduler would
 # break ties by). Without the hook Snakemake's ILP scheduler picks any order of these 8 jobs;
 # a random order is non-increasing in cost with probability 2^4/8! = 0.04 %.
+# A selection.yaml target, which this spec (no select) has no rule for, is refused by name.
 set -euo pipefail
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 W=$(realpath -m "${1:?usage: order.sh WORKDIR}")
